@@ -1,0 +1,17 @@
+"""Rotations between the body (FRD), wind and REP-103 (FLU) axes."""
+
+from hipex_ros.frames.rotations import (
+    body_to_wind,
+    body_velocity_direction,
+    euler_rotation,
+    frd_to_flu,
+    wind_to_body,
+)
+
+__all__ = [
+    "body_to_wind",
+    "body_velocity_direction",
+    "euler_rotation",
+    "frd_to_flu",
+    "wind_to_body",
+]

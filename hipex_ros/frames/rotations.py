@@ -1,0 +1,56 @@
+"""
+Axis systems of flight mechanics.
+
+Body axes are FRD (x to the nose, y to the right wing, z down); wind axes have x along the
+airspeed and z down in the plane of symmetry (Zipfel, *Modeling and Simulation of Aerospace
+Vehicle Dynamics*, 2nd ed., section 3.2).  ROS (REP-103) uses FLU body axes.
+"""
+
+import numpy as np
+
+_FRD_FLU = np.array([1.0, -1.0, -1.0])
+
+
+def body_velocity_direction(alpha_rad, beta_rad):
+    """Unit airspeed vector in body axes, (cos a cos b, sin b, sin a cos b) (Zipfel eq. 3.17)."""
+    alpha = np.asarray(alpha_rad, dtype=float)
+    beta = np.asarray(beta_rad, dtype=float)
+    cb = np.cos(beta)
+    return np.stack([np.cos(alpha) * cb, np.sin(beta) * np.ones_like(alpha),
+                     np.sin(alpha) * cb], axis=-1)
+
+
+def wind_to_body(alpha_rad, beta_rad):
+    """Rotation matrix T_BW taking wind-axis components to body axes (Zipfel eq. 3.17)."""
+    alpha = np.asarray(alpha_rad, dtype=float)
+    beta = np.asarray(beta_rad, dtype=float)
+    alpha, beta = np.broadcast_arrays(alpha, beta)
+    ca, sa, cb, sb = np.cos(alpha), np.sin(alpha), np.cos(beta), np.sin(beta)
+    zero = np.zeros_like(ca)
+    rows = [
+        [ca * cb, -ca * sb, -sa],
+        [sb, cb, zero],
+        [sa * cb, -sa * sb, ca],
+    ]
+    return np.stack([np.stack(r, axis=-1) for r in rows], axis=-2)
+
+
+def body_to_wind(alpha_rad, beta_rad):
+    """Rotation matrix T_WB = T_BW^T taking body-axis components to wind axes (Zipfel)."""
+    return np.swapaxes(wind_to_body(alpha_rad, beta_rad), -1, -2)
+
+
+def frd_to_flu(vectors):
+    """Body FRD components to REP-103 FLU components (pi about x); its own inverse."""
+    return np.asarray(vectors, dtype=float) * _FRD_FLU
+
+
+def euler_rotation(roll_rad, pitch_rad, yaw_rad):
+    """Rotation R = Rz(yaw) Ry(pitch) Rx(roll), the 3-2-1 Euler sequence (Zipfel eq. 3.14)."""
+    cr, sr = np.cos(roll_rad), np.sin(roll_rad)
+    cp, sp = np.cos(pitch_rad), np.sin(pitch_rad)
+    cy, sy = np.cos(yaw_rad), np.sin(yaw_rad)
+    rz = np.array([[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]])
+    ry = np.array([[cp, 0.0, sp], [0.0, 1.0, 0.0], [-sp, 0.0, cp]])
+    rx = np.array([[1.0, 0.0, 0.0], [0.0, cr, -sr], [0.0, sr, cr]])
+    return rz @ ry @ rx

@@ -1,0 +1,167 @@
+"""Triangle meshes in the body frame: STL import (through trimesh) and surface properties."""
+
+from dataclasses import dataclass, field
+import os
+
+import numpy as np
+
+from hipex_ros.errors import MeshError
+from hipex_ros.frames import euler_rotation
+
+#: Length of one mesh unit in metres.
+UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001, "in": 0.0254, "ft": 0.3048}
+
+# A face whose area is below this fraction of the mean face area is degenerate.
+_DEGENERATE_AREA_FRACTION = 1e-12
+
+
+@dataclass(frozen=True, eq=False)
+class Mesh:
+    """
+    A triangle mesh in the body frame (FRD, metres) with per-face geometry.
+
+    `normals` are unit outward normals (flipped as a whole when a closed mesh encloses a negative
+    volume), `areas` the face areas and `centroids` the face centroids.
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    normals: np.ndarray
+    areas: np.ndarray
+    centroids: np.ndarray
+    watertight: bool
+    winding_consistent: bool
+    dropped_faces: int = 0
+    warnings: tuple = ()
+    name: str = ""
+    _cache: dict = field(default_factory=dict, repr=False)
+
+    @property
+    def n_faces(self):
+        """Number of faces."""
+        return int(self.faces.shape[0])
+
+    @property
+    def area(self):
+        """Total surface area, m^2."""
+        return float(self.areas.sum())
+
+    @property
+    def volume(self):
+        """Enclosed volume by the divergence theorem, V = sum(c . n A) / 3, m^3."""
+        return float(np.einsum("ij,ij,i->", self.centroids, self.normals, self.areas) / 3.0)
+
+    @property
+    def centroid(self):
+        """Volume centroid for a closed mesh (sum over origin tetrahedra), else area centroid."""
+        if self.watertight and abs(self.volume) > 0.0:
+            tri = self.vertices[self.faces]
+            tet_volume = np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])) / 6.0
+            return (tet_volume[:, None] * tri.sum(axis=1) / 4.0).sum(axis=0) / tet_volume.sum()
+        return (self.areas[:, None] * self.centroids).sum(axis=0) / self.areas.sum()
+
+    @property
+    def bounds(self):
+        """Axis-aligned bounds [[xmin, ymin, zmin], [xmax, ymax, zmax]], m."""
+        used = self.vertices[np.unique(self.faces)]
+        return np.array([used.min(axis=0), used.max(axis=0)])
+
+    def summary(self):
+        """Plain-Python description: the keys of `hipex geometry` (DESIGN.md section 2)."""
+        return {
+            "faces": self.n_faces,
+            "vertices": int(self.vertices.shape[0]),
+            "area_m2": self.area,
+            "volume_m3": self.volume,
+            "watertight": bool(self.watertight),
+            "bounds_m": self.bounds.tolist(),
+            "warnings": list(self.warnings),
+            "dropped_faces": int(self.dropped_faces),
+            "centroid_m": self.centroid.tolist(),
+        }
+
+
+def mesh_from_arrays(vertices, faces, units="m", rotate_deg=(0.0, 0.0, 0.0), name="",
+                     watertight=None, winding_consistent=None, warnings=()):
+    """
+    Build a `Mesh` from vertex and face arrays: scale, rotate, drop degenerate faces, orient.
+
+    `rotate_deg` is (roll, pitch, yaw) in degrees, applied as yaw-pitch-roll about z, y, x.
+    Watertightness and winding are found with trimesh unless given.
+    """
+    if units not in UNITS:
+        raise MeshError(f"unknown mesh units {units!r}; use one of {', '.join(UNITS)}")
+    vertices = np.asarray(vertices, dtype=float).reshape(-1, 3)
+    faces = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
+    label = name or "mesh"
+    if faces.shape[0] == 0:
+        raise MeshError(f"{label}: the mesh has no faces")
+    if faces.min() < 0 or faces.max() >= vertices.shape[0]:
+        raise MeshError(f"{label}: face indices outside the vertex array")
+    if not np.all(np.isfinite(vertices)):
+        raise MeshError(f"{label}: vertices contain NaN or infinite coordinates")
+    rotation = euler_rotation(*np.radians(np.asarray(rotate_deg, dtype=float)))
+    vertices = (vertices * UNITS[units]) @ rotation.T
+
+    tri = vertices[faces]
+    cross = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    double_area = np.linalg.norm(cross, axis=1)
+    if not double_area.sum() > 0.0:
+        raise MeshError(f"{label}: the mesh has zero surface area")
+    keep = double_area > _DEGENERATE_AREA_FRACTION * double_area.mean()
+    dropped = int((~keep).sum())
+    warnings = list(warnings)
+    if dropped:
+        warnings.append(f"{dropped} degenerate (zero-area) faces dropped")
+        faces, tri, cross, double_area = faces[keep], tri[keep], cross[keep], double_area[keep]
+
+    if watertight is None or winding_consistent is None:
+        import trimesh  # deferred: the import costs ~0.3 s
+        # process=True merges coincident vertices (an STL stores three per face) and keeps the
+        # face order; validate=False leaves the faces themselves alone.
+        tm = trimesh.Trimesh(vertices=vertices, faces=faces, process=True, validate=False)
+        if len(tm.faces) == len(faces):
+            vertices, faces = np.asarray(tm.vertices), np.asarray(tm.faces, dtype=np.int64)
+        watertight = bool(tm.is_watertight) if watertight is None else watertight
+        if winding_consistent is None:
+            winding_consistent = bool(tm.is_winding_consistent)
+    normals = cross / double_area[:, None]
+    centroids = tri.mean(axis=1)
+    areas = 0.5 * double_area
+    if not watertight:
+        warnings.append("mesh is not closed (not watertight): forces on open edges are "
+                        "missing and the volume is not meaningful")
+    if not winding_consistent:
+        warnings.append("faces are inconsistently wound: some normals may point inward")
+    elif watertight and np.einsum("ij,ij,i->", centroids, normals, areas) < 0.0:
+        # A closed, consistently wound mesh enclosing negative volume is wound inward.
+        faces = faces[:, ::-1].copy()
+        normals = -normals
+    return Mesh(vertices=vertices, faces=faces, normals=normals, areas=areas,
+                centroids=centroids, watertight=bool(watertight),
+                winding_consistent=bool(winding_consistent), dropped_faces=dropped,
+                warnings=tuple(warnings), name=name)
+
+
+def load_mesh(path, units="m", rotate_deg=(0.0, 0.0, 0.0)):
+    """
+    Read an ASCII or binary STL file (through trimesh) into a body-frame `Mesh`.
+
+    Raises `MeshError` for a missing file, a file that is not an STL, an empty mesh or a mesh
+    of zero area.
+    """
+    path = os.fspath(path)
+    if not os.path.isfile(path):
+        raise MeshError(f"{path}: no such mesh file")
+    if units not in UNITS:
+        raise MeshError(f"unknown mesh units {units!r}; use one of {', '.join(UNITS)}")
+    import trimesh
+    try:
+        with open(path, "rb") as stream:
+            loaded = trimesh.load(stream, file_type="stl", force="mesh", process=False)
+    except Exception as exc:  # trimesh raises many types for unreadable files
+        raise MeshError(f"{path}: not a readable STL file ({type(exc).__name__}: {exc})") from exc
+    if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
+        raise MeshError(f"{path}: the STL file holds no triangles")
+    return mesh_from_arrays(loaded.vertices, loaded.faces, units=units, rotate_deg=rotate_deg,
+                            name=os.path.basename(path))
