@@ -1,0 +1,124 @@
+"""US Standard Atmosphere 1976 from sea level to 86 km geometric altitude (NOAA-S/T 76-1562)."""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hipex_ros.atmosphere.sutherland import sutherland_viscosity
+from hipex_ros.errors import AtmosphereRangeError
+
+#: Geometric altitude range of the model, m (86 km geometric = 84.852 km geopotential).
+ALTITUDE_MIN_M = 0.0
+ALTITUDE_MAX_M = 86000.0
+
+#: Constants of the Standard (NOAA-S/T 76-1562, section 1.2 and Table 2).
+R0_M = 6356766.0               # effective Earth radius for geopotential altitude, m
+G0_MPS2 = 9.80665              # sea-level gravity, m/s^2 (= g0' in m'/s^2 per m')
+R_STAR = 8314.32               # gas constant, J/(kmol K)
+M0_KG_KMOL = 28.9644           # sea-level mean molecular weight, kg/kmol
+GAMMA_AIR = 1.4                # ratio of specific heats used for the speed of sound (eq. 50)
+P0_PA = 101325.0               # sea-level pressure, Pa
+
+#: Table 4: base geopotential altitude H_b (m') and molecular-scale temperature gradient
+#: L_M,b (K/m') of the seven layers up to 84.852 km', with T_M,0 = 288.15 K.
+_H_BASE = np.array([0.0, 11000.0, 20000.0, 32000.0, 47000.0, 51000.0, 71000.0])
+_LAPSE = np.array([-6.5, 0.0, 1.0, 2.8, 0.0, -2.8, -2.0]) * 1.0e-3
+_GMR = G0_MPS2 * M0_KG_KMOL / R_STAR  # g0 M0 / R*, K/m'
+
+#: Table 8: molecular-weight ratio M/M0 from 80 to 86 km geometric altitude every 0.5 km
+#: (linear interpolation between entries; M/M0 = 1 below 80 km).
+_Z_MW_M = np.arange(80000.0, 86000.0 + 1.0, 500.0)
+_MW_RATIO = np.array([1.000000, 0.999996, 0.999989, 0.999971, 0.999941, 0.999909, 0.999870,
+                      0.999829, 0.999786, 0.999741, 0.999694, 0.999641, 0.999579])
+
+
+def _layer_bases():
+    """Base T_M,b and P_b of each layer from eqs. 23, 33a and 33b (the values of Table 4)."""
+    t_base = np.empty_like(_H_BASE)
+    p_base = np.empty_like(_H_BASE)
+    t_base[0], p_base[0] = 288.15, P0_PA
+    for b in range(1, _H_BASE.size):  # seven constants, computed once at import
+        dh = _H_BASE[b] - _H_BASE[b - 1]
+        t_base[b] = t_base[b - 1] + _LAPSE[b - 1] * dh
+        if _LAPSE[b - 1] == 0.0:
+            p_base[b] = p_base[b - 1] * np.exp(-_GMR * dh / t_base[b - 1])
+        else:
+            p_base[b] = p_base[b - 1] * (t_base[b - 1] / t_base[b]) ** (_GMR / _LAPSE[b - 1])
+    return t_base, p_base
+
+
+_T_BASE, _P_BASE = _layer_bases()
+
+
+@dataclass(frozen=True, eq=False)
+class Atmosphere:
+    """
+    US76 state at the given geometric altitudes; numpy arrays of the input's shape, SI units.
+
+    `temperature_k` is the kinetic temperature T, `molecular_temperature_k` the molecular-scale
+    temperature T_M = T M0/M (the two differ by M/M0 of Table 8 between 80 and 86 km).
+    """
+
+    altitude_m: np.ndarray
+    temperature_k: np.ndarray
+    molecular_temperature_k: np.ndarray
+    pressure_pa: np.ndarray
+    density_kgm3: np.ndarray
+    speed_of_sound_mps: np.ndarray
+    viscosity_pas: np.ndarray
+
+
+def geopotential_altitude(altitude_m):
+    """Geopotential altitude H = r0 Z / (r0 + Z) from geometric altitude Z (US76 eq. 18)."""
+    z = np.asarray(altitude_m, dtype=float)
+    return R0_M * z / (R0_M + z)
+
+
+def _check_altitude(altitude_m):
+    """Altitudes as a float array; `AtmosphereRangeError` if any is not in the model range."""
+    try:
+        z = np.array(altitude_m, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise AtmosphereRangeError(
+            f"altitude must be a number of metres, got {altitude_m!r}") from exc
+    finite = np.isfinite(z)
+    bad = ~(finite & (z >= ALTITUDE_MIN_M) & (z <= ALTITUDE_MAX_M))
+    if bad.any():
+        count = int(np.count_nonzero(bad))
+        value = float(z[bad].flat[0])
+        what = "is not finite" if not np.isfinite(value) else "is out of range"
+        raise AtmosphereRangeError(
+            f"altitude {value!r} m {what}: the US Standard Atmosphere 1976 model covers "
+            f"[{ALTITUDE_MIN_M:g}, {ALTITUDE_MAX_M:g}] m geometric altitude"
+            + (f" ({count} bad altitudes in all)" if count > 1 else ""))
+    return z
+
+
+def us76(altitude_m):
+    """
+    US Standard Atmosphere 1976 at geometric altitude in m (NOAA-S/T 76-1562, eqs. 18-51).
+
+    Vectorized over any array shape.  Layers of Table 4 in geopotential altitude, pressure from
+    eqs. 33a/33b, density from eq. 42 (on T_M), speed of sound from eq. 50, viscosity from
+    Sutherland's law eq. 51 on the kinetic temperature T = T_M M/M0 (Table 8 above 80 km).
+    Raises `AtmosphereRangeError` for altitudes outside [0, 86000] m or not finite.
+    """
+    z = _check_altitude(altitude_m)
+    h = geopotential_altitude(z)
+    layer = np.clip(np.searchsorted(_H_BASE, h, side="right") - 1, 0, _H_BASE.size - 1)
+    h_b = _H_BASE[layer]
+    t_b = _T_BASE[layer]
+    lapse = _LAPSE[layer]
+    dh = h - h_b
+    t_m = t_b + lapse * dh
+    isothermal = lapse == 0.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        exponent = np.where(isothermal, 0.0, _GMR / np.where(isothermal, 1.0, lapse))
+        ratio = np.where(isothermal, np.exp(-_GMR * dh / t_b), (t_b / t_m) ** exponent)
+    pressure = _P_BASE[layer] * ratio
+    density = pressure * M0_KG_KMOL / (R_STAR * t_m)
+    sound = np.sqrt(GAMMA_AIR * R_STAR * t_m / M0_KG_KMOL)
+    temperature = t_m * np.interp(z, _Z_MW_M, _MW_RATIO, left=1.0, right=_MW_RATIO[-1])
+    return Atmosphere(altitude_m=z, temperature_k=temperature, molecular_temperature_k=t_m,
+                      pressure_pa=pressure, density_kgm3=density, speed_of_sound_mps=sound,
+                      viscosity_pas=sutherland_viscosity(temperature))
