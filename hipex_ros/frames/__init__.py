@@ -1,6 +1,7 @@
 """Rotations between the body (FRD), wind and REP-103 (FLU) axes."""
 
 from hipex_ros.frames.rotations import (
+    air_data_from_flu_velocity,
     body_to_wind,
     body_velocity_direction,
     euler_rotation,
@@ -9,6 +10,7 @@ from hipex_ros.frames.rotations import (
 )
 
 __all__ = [
+    "air_data_from_flu_velocity",
     "body_to_wind",
     "body_velocity_direction",
     "euler_rotation",

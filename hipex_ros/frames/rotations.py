@@ -54,3 +54,17 @@ def euler_rotation(roll_rad, pitch_rad, yaw_rad):
     ry = np.array([[cp, 0.0, sp], [0.0, 1.0, 0.0], [-sp, 0.0, cp]])
     rx = np.array([[1.0, 0.0, 0.0], [0.0, cr, -sr], [0.0, sr, cr]])
     return rz @ ry @ rx
+
+
+def air_data_from_flu_velocity(velocity_flu):
+    """
+    Airspeed, alpha, beta from a body velocity in REP-103 FLU axes (DESIGN.md section 3).
+
+    alpha = atan2(-v_z, v_x), beta = asin(-v_y / V) (Zipfel eq. 3.18 after FLU -> FRD).
+    `velocity_flu` is (..., 3); returns three arrays of shape (...); beta is NaN where V = 0.
+    """
+    v = np.asarray(velocity_flu, dtype=float)
+    speed = np.linalg.norm(v, axis=-1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        beta = np.arcsin(np.clip(-v[..., 1] / speed, -1.0, 1.0))
+    return speed, np.arctan2(-v[..., 2], v[..., 0]), beta

@@ -1,0 +1,64 @@
+"""
+Speed of the aerodynamics engine: one evaluation and a batch of conditions, per method.
+
+Prints, for icospheres of about 10 k and 1 M faces and each method: the time of one evaluation
+(one flight condition), ns per face for it, the time of a batch of conditions and ns per face
+per condition in that batch.  Run: `.venv/bin/python benchmarks/bench_engine.py [--quick]`.
+"""
+
+import argparse
+import time
+
+import numpy as np
+import trimesh
+
+from hipex_ros.freestream import flight_conditions
+from hipex_ros.geometry import mesh_from_arrays
+from hipex_ros.integration import evaluate, Reference
+from hipex_ros.methods import METHODS
+
+
+def best_time(function, repeat):
+    """Best wall time of `repeat` calls, s."""
+    best = np.inf
+    for _ in range(repeat):
+        start = time.perf_counter()
+        function()
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
+def sphere(faces):
+    """A unit-diameter icosphere with about `faces` faces (20 * 4^level)."""
+    level = int(round(np.log(faces / 20) / np.log(4)))
+    tm = trimesh.creation.icosphere(subdivisions=level, radius=0.5)
+    return mesh_from_arrays(tm.vertices, tm.faces, watertight=True, winding_consistent=True)
+
+
+def main():
+    """Print the benchmark table."""
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--quick", action="store_true", help="small batches only")
+    args = parser.parse_args()
+    ref = Reference(np.pi / 4)
+    rng = np.random.default_rng(1)
+    print(f"{'faces':>9} {'method':>19} {'1 eval ms':>10} {'ns/face':>8} "
+          f"{'batch':>6} {'batch s':>8} {'ns/face/cond':>13} {'cond/s':>9}")
+    for n_faces, batch in ((10_000, 1000), (1_000_000, 20 if args.quick else 100)):
+        mesh = sphere(n_faces)
+        one = flight_conditions(30000.0, mach=10.0, alpha_rad=0.1, beta_rad=0.02)
+        many = flight_conditions(rng.uniform(20e3, 60e3, batch), mach=rng.uniform(5, 25, batch),
+                                 alpha_rad=np.radians(rng.uniform(-20, 20, batch)),
+                                 beta_rad=np.radians(rng.uniform(-5, 5, batch)))
+        for method in METHODS:
+            evaluate(mesh, one, method, ref)  # warm-up
+            t1 = best_time(lambda: evaluate(mesh, one, method, ref),
+                           repeat=20 if mesh.n_faces < 1e5 else 3)
+            tb = best_time(lambda: evaluate(mesh, many, method, ref), repeat=2)
+            print(f"{mesh.n_faces:>9} {method:>19} {t1 * 1e3:>10.3f} "
+                  f"{t1 / mesh.n_faces * 1e9:>8.1f} {batch:>6} {tb:>8.3f} "
+                  f"{tb / (mesh.n_faces * batch) * 1e9:>13.1f} {batch / tb:>9.0f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,114 @@
+"""Flight conditions: freestream state from altitude and airspeed (or Mach), and input checks."""
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from hipex_ros.atmosphere import ALTITUDE_MAX_M, ALTITUDE_MIN_M, us76
+from hipex_ros.errors import FlightConditionError
+
+_HALF_PI = 0.5 * np.pi
+
+#: Rejection reasons of `check_flight_states`, in the order they are tested.
+REASONS = ("non-finite", "altitude out of range", "negative airspeed", "subsonic",
+           "alpha out of range", "beta out of range")
+
+
+def check_flight_states(altitude_m, airspeed_mps, alpha_rad, beta_rad):
+    """
+    Reason each flight state cannot be evaluated ("" where it can), DESIGN.md section 4.
+
+    Rejected: NaN or infinite values, an altitude outside the US76 range, negative airspeed,
+    airspeed below Mach 1, |alpha| or |beta| above 90 deg.  Returns an array of str.
+    """
+    h, v, a, b = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in
+                                       (altitude_m, airspeed_mps, alpha_rad, beta_rad)))
+    reason = np.full(h.shape, "", dtype=object)
+
+    def mark(mask, text):
+        reason[(reason == "") & mask] = text
+
+    mark(~(np.isfinite(h) & np.isfinite(v) & np.isfinite(a) & np.isfinite(b)), REASONS[0])
+    in_range = (h >= ALTITUDE_MIN_M) & (h <= ALTITUDE_MAX_M)
+    mark(~in_range, REASONS[1])
+    mark(v < 0.0, REASONS[2])
+    ok = reason == ""
+    if np.any(ok):
+        sound = np.full(h.shape, np.nan)
+        sound[ok] = us76(h[ok]).speed_of_sound_mps
+        subsonic = np.zeros(h.shape, dtype=bool)
+        subsonic[ok] = v[ok] < sound[ok]
+        mark(subsonic, REASONS[3])
+    mark(np.abs(a) > _HALF_PI, REASONS[4])
+    mark(np.abs(b) > _HALF_PI, REASONS[5])
+    return reason.astype(str)
+
+
+@dataclass(frozen=True, eq=False)
+class FlightConditions:
+    """A batch of C flight conditions: 1-D arrays of length C, SI units, angles in radians."""
+
+    altitude_m: np.ndarray
+    velocity_mps: np.ndarray
+    mach: np.ndarray
+    alpha_rad: np.ndarray
+    beta_rad: np.ndarray
+    temperature_k: np.ndarray
+    pressure_pa: np.ndarray
+    density_kgm3: np.ndarray
+    viscosity_pas: np.ndarray
+    speed_of_sound_mps: np.ndarray
+
+    def __len__(self):
+        """Number of conditions."""
+        return int(self.altitude_m.shape[0])
+
+    def __getitem__(self, index):
+        """Subset (index, slice or boolean mask), always 1-D."""
+        return FlightConditions(**{f.name: np.atleast_1d(getattr(self, f.name)[index])
+                                   for f in fields(self)})
+
+    @property
+    def dynamic_pressure_pa(self):
+        """Dynamic pressure q = rho V^2 / 2, Pa."""
+        return 0.5 * self.density_kgm3 * self.velocity_mps ** 2
+
+    def reynolds(self, length_m):
+        """Reynolds number Re = rho V L / mu on the length `length_m`."""
+        return self.density_kgm3 * self.velocity_mps * length_m / self.viscosity_pas
+
+
+def flight_conditions(altitude_m, *, velocity_mps=None, mach=None, alpha_rad=0.0, beta_rad=0.0):
+    """
+    Freestream of the US Standard Atmosphere 1976 at geometric altitude, broadcast to 1-D.
+
+    Give exactly one of `velocity_mps` and `mach` (Mach on the US76 speed of sound).  Raises
+    `FlightConditionError` (or `AtmosphereRangeError`) naming the first bad condition.
+    """
+    if (velocity_mps is None) == (mach is None):
+        raise FlightConditionError("give exactly one of velocity_mps and mach")
+    speed = velocity_mps if mach is None else mach
+    h, speed, alpha, beta = (np.atleast_1d(x).astype(float) for x in
+                             np.broadcast_arrays(altitude_m, speed, alpha_rad, beta_rad))
+    h, speed, alpha, beta = (x.reshape(-1) for x in (h, speed, alpha, beta))
+    finite = np.isfinite(h)
+    if not finite.all():
+        raise FlightConditionError(f"altitude is not finite: {h[~finite][0]}")
+    atm = us76(h)
+    a = np.asarray(atm.speed_of_sound_mps, dtype=float).reshape(-1)
+    velocity = speed if mach is None else speed * a
+    reason = check_flight_states(h, velocity, alpha, beta)
+    bad = np.flatnonzero(reason != "")
+    if bad.size:
+        i = bad[0]
+        raise FlightConditionError(
+            f"flight condition {i} rejected ({reason[i]}): altitude {h[i]} m, "
+            f"airspeed {velocity[i]} m/s, alpha {alpha[i]} rad, beta {beta[i]} rad"
+            + (f" ({bad.size} bad conditions in all)" if bad.size > 1 else ""))
+    return FlightConditions(
+        altitude_m=h, velocity_mps=velocity, mach=velocity / a, alpha_rad=alpha, beta_rad=beta,
+        temperature_k=np.asarray(atm.temperature_k, dtype=float).reshape(-1),
+        pressure_pa=np.asarray(atm.pressure_pa, dtype=float).reshape(-1),
+        density_kgm3=np.asarray(atm.density_kgm3, dtype=float).reshape(-1),
+        viscosity_pas=np.asarray(atm.viscosity_pas, dtype=float).reshape(-1),
+        speed_of_sound_mps=a)

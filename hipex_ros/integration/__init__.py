@@ -1,0 +1,13 @@
+"""Integration of face pressures into body, wind and moment coefficients."""
+
+from hipex_ros.integration.forces import (
+    AeroResult,
+    evaluate,
+    face_fields,
+    POINT_KEYS,
+    Reference,
+)
+from hipex_ros.integration.temperature import flow_temperature, stagnation_temperature
+
+__all__ = ["AeroResult", "evaluate", "face_fields", "flow_temperature", "POINT_KEYS",
+           "Reference", "stagnation_temperature"]

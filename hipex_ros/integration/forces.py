@@ -1,0 +1,204 @@
+"""
+Integration of face pressures into force and moment coefficients, for batches of conditions.
+
+Per face i with outward unit normal n_i, area A_i and centroid c_i (DESIGN.md section 1):
+F = -q sum(Cp_i n_i A_i) and M = sum((c_i - r_ref) x F_i).  Both sums are one matrix product of
+the (C, F) Cp array with the (F, 6) array [n_i A_i, (c_i - r_ref) x n_i A_i], computed in blocks
+of conditions x faces so that memory stays bounded for meshes of millions of faces.
+"""
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from hipex_ros.errors import HipexError
+from hipex_ros.frames import body_to_wind, body_velocity_direction
+from hipex_ros.integration.temperature import flow_temperature, stagnation_temperature
+from hipex_ros.methods import get_method
+
+#: The keys of a point result, in the order of `hipex point` (DESIGN.md section 2).
+POINT_KEYS = (
+    "altitude_m", "velocity_mps", "mach", "dynamic_pressure_pa", "reynolds", "alpha_deg",
+    "beta_deg", "temperature_k", "pressure_pa", "density_kgm3", "CX", "CY", "CZ", "CD", "CYw",
+    "CL", "Cl", "Cm", "Cn", "max_cp", "max_temperature_k", "stagnation_temperature_k",
+    "detached_faces", "detached_area_fraction", "method",
+)
+
+#: Elements (conditions x faces) per block; 2^18 float64 = 2 MiB keeps a block in cache.
+BLOCK_ELEMENTS = 1 << 18
+
+
+@dataclass(frozen=True)
+class Reference:
+    """Reference area (m^2) and length (m) of the coefficients, and the moment reference point."""
+
+    area_m2: float
+    length_m: float = 1.0
+    moment_ref_m: tuple = (0.0, 0.0, 0.0)
+
+    def __post_init__(self):
+        """Check that the reference quantities are positive and finite."""
+        for name in ("area_m2", "length_m"):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value > 0.0):
+                raise HipexError(f"reference {name} must be a positive number, got {value}")
+        point = np.asarray(self.moment_ref_m, dtype=float)
+        if point.shape != (3,) or not np.all(np.isfinite(point)):
+            raise HipexError(f"moment reference must be 3 finite numbers, got {self.moment_ref_m}")
+
+
+class AeroResult(Mapping):
+    """
+    Results of `evaluate`: a read-only mapping of POINT_KEYS to (C,) arrays ("method": str).
+
+    Also carries the dimensional force `force_n` (C, 3) and moment `moment_nm` (C, 3) in body
+    FRD axes, the moment about the reference point.
+    """
+
+    def __init__(self, columns, force_n, moment_nm):
+        """Wrap the columns (a dict in POINT_KEYS order) and the dimensional loads."""
+        self._columns = columns
+        self.force_n = force_n
+        self.moment_nm = moment_nm
+
+    def __getitem__(self, key):
+        """Column `key`."""
+        return self._columns[key]
+
+    def __iter__(self):
+        """Iterate over the keys in POINT_KEYS order."""
+        return iter(self._columns)
+
+    def __len__(self):
+        """Number of keys."""
+        return len(self._columns)
+
+    @property
+    def n_conditions(self):
+        """Number of conditions C."""
+        return int(self._columns["CX"].shape[0])
+
+    def row(self, index):
+        """Condition `index` as a dict of plain Python scalars (JSON-ready)."""
+        out = {}
+        for key, value in self._columns.items():
+            out[key] = value if isinstance(value, str) else value[index].item()
+        return out
+
+    def to_frame(self):
+        """One pandas row per condition, POINT_KEYS as columns."""
+        import pandas as pd
+        data = {k: (np.full(self.n_conditions, v, dtype=object) if isinstance(v, str) else v)
+                for k, v in self._columns.items()}
+        return pd.DataFrame(data, columns=list(POINT_KEYS))
+
+
+def _sin_theta(mesh_normals, conditions):
+    """Sine of the local inclination, sin theta = n . V_b / V, (C, F)."""
+    return body_velocity_direction(conditions.alpha_rad, conditions.beta_rad) @ mesh_normals.T
+
+
+def _face_loads(mesh, moment_ref_m):
+    """Cached per mesh: [n A, (c - r_ref) x n A] (F, 6) and the (3, F) normals, C-contiguous."""
+    key = ("loads", tuple(float(x) for x in moment_ref_m))
+    value = mesh._cache.get(key)
+    if value is None:  # (safe across threads: the local value is returned, never re-read)
+        r = mesh.centroids - np.asarray(moment_ref_m, dtype=float)
+        n_area = mesh.normals * mesh.areas[:, None]
+        value = (np.concatenate([n_area, np.cross(r, n_area)], axis=1),
+                 np.ascontiguousarray(mesh.normals.T))
+        if len(mesh._cache) > 8:
+            mesh._cache.clear()
+        mesh._cache[key] = value
+    return value
+
+
+def evaluate(mesh, conditions, method, reference, gamma=1.4, block_elements=BLOCK_ELEMENTS):
+    """
+    Aerodynamic coefficients of `mesh` for every condition of `conditions` (DESIGN.md sec. 1).
+
+    Vectorized over conditions x faces in blocks of about `block_elements` elements.
+    """
+    law = get_method(method)
+    gamma = float(gamma)
+    if not (np.isfinite(gamma) and gamma > 1.0):
+        raise HipexError(f"gamma must be a number above 1, got {gamma}")
+    n_cond, n_face = len(conditions), mesh.n_faces
+    loads, normals_t = _face_loads(mesh, reference.moment_ref_m)
+    direction = body_velocity_direction(conditions.alpha_rad, conditions.beta_rad)  # (C, 3)
+    mach = conditions.mach
+
+    sums = np.zeros((n_cond, 6))
+    max_cp = np.full(n_cond, -np.inf)
+    max_sin = np.full(n_cond, -np.inf)
+    detached_count = np.zeros(n_cond, dtype=np.int64)
+    detached_area = np.zeros(n_cond)
+    face_step = min(n_face, block_elements)
+    cond_step = max(1, block_elements // face_step)
+    for f0 in range(0, n_face, face_step):
+        f1 = min(n_face, f0 + face_step)
+        for c0 in range(0, n_cond, cond_step):
+            c1 = min(n_cond, c0 + cond_step)
+            sin_theta = direction[c0:c1] @ normals_t[:, f0:f1]
+            np.maximum(max_sin[c0:c1], sin_theta.max(axis=1), out=max_sin[c0:c1])
+            np.maximum(sin_theta, 0.0, out=sin_theta)
+            cp, detached = law.cp(sin_theta, mach[c0:c1, None], gamma)
+            sums[c0:c1] += cp @ loads[f0:f1]
+            np.maximum(max_cp[c0:c1], cp.max(axis=1), out=max_cp[c0:c1])
+            if detached is not None and detached.any():
+                detached_count[c0:c1] += np.count_nonzero(detached, axis=1)
+                detached_area[c0:c1] += np.where(detached, mesh.areas[f0:f1], 0.0).sum(axis=1)
+
+    body = -sums[:, :3] / reference.area_m2
+    moment = -sums[:, 3:] / (reference.area_m2 * reference.length_m)
+    wind = np.einsum("cij,cj->ci", body_to_wind(conditions.alpha_rad, conditions.beta_rad), body)
+    q = conditions.dynamic_pressure_pa
+    # The flow temperature rises monotonically with the local deflection (attached oblique
+    # shock, then the normal shock beyond detachment), so its maximum is at the steepest face.
+    theta_top = np.arcsin(np.clip(max_sin, -1.0, 1.0))
+    max_temperature = flow_temperature(conditions.temperature_k, mach, theta_top, gamma)
+    columns = {
+        "altitude_m": conditions.altitude_m,
+        "velocity_mps": conditions.velocity_mps,
+        "mach": mach,
+        "dynamic_pressure_pa": q,
+        "reynolds": conditions.reynolds(reference.length_m),
+        "alpha_deg": np.degrees(conditions.alpha_rad),
+        "beta_deg": np.degrees(conditions.beta_rad),
+        "temperature_k": conditions.temperature_k,
+        "pressure_pa": conditions.pressure_pa,
+        "density_kgm3": conditions.density_kgm3,
+        "CX": body[:, 0], "CY": body[:, 1], "CZ": body[:, 2],
+        "CD": -wind[:, 0], "CYw": wind[:, 1], "CL": -wind[:, 2],
+        "Cl": moment[:, 0], "Cm": moment[:, 1], "Cn": moment[:, 2],
+        "max_cp": max_cp,
+        "max_temperature_k": max_temperature,
+        "stagnation_temperature_k": stagnation_temperature(conditions.temperature_k, mach,
+                                                           gamma),
+        "detached_faces": detached_count,
+        "detached_area_fraction": detached_area / mesh.area,
+        "method": law.name,
+    }
+    scale = (q * reference.area_m2)[:, None]
+    return AeroResult(columns, force_n=body * scale,
+                      moment_nm=moment * scale * reference.length_m)
+
+
+def face_fields(mesh, conditions, method, gamma=1.4):
+    """Per-face theta (rad), Cp, pressure (Pa), flow temperature (K), detached, for 1 condition."""
+    if len(conditions) != 1:
+        raise HipexError(f"face_fields takes one flight condition, got {len(conditions)}")
+    law = get_method(method)
+    sin_theta = _sin_theta(mesh.normals, conditions)
+    theta = np.arcsin(np.clip(sin_theta, -1.0, 1.0))[0]
+    cp, detached = law.cp(np.maximum(sin_theta, 0.0), conditions.mach[:, None], float(gamma))
+    cp = cp[0]
+    return {
+        "theta_rad": theta,
+        "cp": cp,
+        "pressure_pa": conditions.pressure_pa[0] + conditions.dynamic_pressure_pa[0] * cp,
+        "temperature_k": flow_temperature(conditions.temperature_k[0], conditions.mach[0], theta,
+                                          float(gamma)),
+        "detached": (np.zeros(mesh.n_faces, dtype=bool) if detached is None else detached[0]),
+    }

@@ -1,0 +1,42 @@
+"""
+The registry of local surface inclination methods: a new method is one registered function.
+
+A method maps the local inclination of every face to its pressure coefficient:
+``cp(sin_theta, mach, gamma) -> (cp, detached)`` where `sin_theta` is a (C, F) array already
+clipped to >= 0 (shadow faces carry 0), `mach` a (C, 1) array and `gamma` a float; `cp` is
+(C, F) and `detached` a (C, F) bool array of faces where the method fell back beyond the shock
+detachment angle, or None if the method has no such notion.
+"""
+
+from dataclasses import dataclass
+from typing import Callable
+
+from hipex_ros.errors import HipexError
+
+
+@dataclass(frozen=True)
+class Method:
+    """A registered pressure law."""
+
+    name: str
+    cp: Callable
+    description: str
+
+
+METHODS = {}
+
+
+def register_method(name, description):
+    """Register the decorated function as the Cp law called `name`."""
+    def decorate(function):
+        METHODS[name] = Method(name=name, cp=function, description=description)
+        return function
+    return decorate
+
+
+def get_method(name):
+    """The `Method` called `name`; HipexError listing the known names otherwise."""
+    try:
+        return METHODS[name]
+    except (KeyError, TypeError):
+        raise HipexError(f"unknown method {name!r}; use one of {', '.join(METHODS)}") from None

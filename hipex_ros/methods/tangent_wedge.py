@@ -1,0 +1,28 @@
+"""Tangent-wedge method: each face carries the attached-shock pressure of a wedge at its angle."""
+
+import numpy as np
+
+from hipex_ros.gasdynamics import oblique_pressure_ratio, rayleigh_pitot_cp_max
+from hipex_ros.methods.registry import register_method
+
+
+@register_method("tangent-wedge",
+                 "exact oblique-shock Cp of a wedge at the local angle; modified Newtonian "
+                 "beyond shock detachment")
+def tangent_wedge_cp(sin_theta, mach, gamma):
+    """
+    Tangent-wedge Cp = 2 (p2/p1 - 1) / (gamma M^2), weak shock (Anderson, HHTGD, sec. 14.4).
+
+    Beyond the detachment angle theta_max(M, gamma) the face takes the modified Newtonian
+    Cp,max sin^2 theta (DESIGN.md section 1) and is flagged as detached.
+    """
+    theta = np.arcsin(sin_theta)
+    p_ratio, attached = oblique_pressure_ratio(mach, theta, gamma)
+    detached = ~attached
+    cp = p_ratio
+    cp -= 1.0
+    cp *= 2.0 / (gamma * mach * mach)
+    if detached.any():
+        newtonian = rayleigh_pitot_cp_max(mach, gamma) * (sin_theta * sin_theta)
+        np.copyto(cp, np.broadcast_to(newtonian, cp.shape), where=detached)
+    return cp, detached

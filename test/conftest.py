@@ -1,0 +1,44 @@
+"""Shared fixtures: reference tables (test/data, sources in test/data/README.md) and meshes."""
+
+import pathlib
+
+import numpy as np
+import pandas as pd
+import pytest
+import trimesh
+
+from hipex_ros.geometry import mesh_from_arrays
+
+DATA = pathlib.Path(__file__).parent / "data"
+
+
+def reference(name):
+    """A published reference table of test/data as a DataFrame ('∞' and '–' become NaN)."""
+    table = pd.read_csv(DATA / name, na_values=["–", "∞"], keep_default_na=True)
+    key = table.columns[0]  # e.g. "mach": a row "∞ (1e6)" becomes NaN, the rest floats
+    table[key] = pd.to_numeric(table[key], errors="coerce")
+    return table
+
+
+def to_mesh(tm, **kwargs):
+    """A trimesh.Trimesh as a hipex Mesh."""
+    return mesh_from_arrays(tm.vertices, tm.faces, **kwargs)
+
+
+def rotate_z_to_x(tm):
+    """Turn a trimesh whose axis is z (apex/top at +z) so that the axis is body x (apex at +x)."""
+    tm = tm.copy()
+    tm.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0, 1, 0]))
+    return tm
+
+
+@pytest.fixture(scope="session")
+def fine_sphere():
+    """A 1 m diameter icosphere of 81 920 faces."""
+    return to_mesh(trimesh.creation.icosphere(subdivisions=6, radius=0.5))
+
+
+@pytest.fixture(scope="session")
+def thin_plate():
+    """A 1 m x 1 m plate, 1e-4 m thick, in the body x-y plane: its lower face is the z+ face."""
+    return to_mesh(trimesh.creation.box(extents=(1.0, 1.0, 1e-4)))
