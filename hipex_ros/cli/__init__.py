@@ -1,0 +1,1 @@
+"""The `hipex` command line."""

@@ -1,0 +1,85 @@
+"""Options and helpers shared by the sub-commands of `hipex`."""
+
+import json
+import math
+
+import numpy as np
+
+from hipex_ros.errors import HipexError
+from hipex_ros.geometry import load_mesh, UNITS
+from hipex_ros.integration import Reference
+from hipex_ros.methods import METHODS
+
+
+def add_mesh_arguments(parser, optional=True):
+    """MESH (an STL path; the bundled default vehicle when omitted), --units, --rotate-deg."""
+    parser.add_argument("mesh", nargs="?" if optional else None, default=None, metavar="MESH",
+                        help="STL file (ASCII or binary); default: the bundled generic vehicle")
+    parser.add_argument("--units", choices=list(UNITS), default="m",
+                        help="length unit of the STL coordinates (default m)")
+    parser.add_argument("--rotate-deg", nargs=3, type=float, default=(0.0, 0.0, 0.0),
+                        metavar=("ROLL", "PITCH", "YAW"),
+                        help="rotation into the body frame (FRD), applied yaw-pitch-roll "
+                        "about z, y, x, in degrees")
+
+
+def add_json_argument(parser):
+    """--json: print exactly one JSON object on stdout."""
+    parser.add_argument("--json", action="store_true",
+                        help="print one JSON object on stdout instead of text")
+
+
+def add_method_argument(parser):
+    """--method, one of the registered methods."""
+    parser.add_argument("--method", choices=list(METHODS), required=True,
+                        help="local surface inclination method")
+
+
+def add_reference_arguments(parser):
+    """--sref-m2, --lref-m, --moment-ref-m and --gamma."""
+    parser.add_argument("--sref-m2", type=float, required=True, help="reference area, m^2")
+    parser.add_argument("--lref-m", type=float, default=1.0,
+                        help="reference length for moments and Reynolds number, m (default 1)")
+    parser.add_argument("--moment-ref-m", nargs=3, type=float, default=(0.0, 0.0, 0.0),
+                        metavar=("X", "Y", "Z"), help="moment reference point, body frame, m")
+    parser.add_argument("--gamma", type=float, default=1.4,
+                        help="ratio of specific heats (default 1.4)")
+
+
+def load_mesh_from_args(args):
+    """The mesh named by args.mesh (or the bundled default vehicle), in the body frame."""
+    path = args.mesh
+    if path is None:
+        from hipex_ros.geometry.bundled import bundled_mesh_path
+        path = bundled_mesh_path()
+    return load_mesh(path, units=args.units, rotate_deg=tuple(args.rotate_deg))
+
+
+def reference_from_args(args):
+    """The `Reference` of --sref-m2, --lref-m and --moment-ref-m."""
+    return Reference(area_m2=args.sref_m2, length_m=args.lref_m,
+                     moment_ref_m=tuple(args.moment_ref_m))
+
+
+def _plain(value):
+    """JSON-ready value: numpy scalars and arrays to Python, non-finite floats to None."""
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def print_json(obj):
+    """Print `obj` as one JSON object (strict JSON: NaN and infinities become null)."""
+    print(json.dumps(_plain(obj), allow_nan=False))
+
+
+def require_finite(name, value):
+    """Raise HipexError unless `value` is a finite number."""
+    if not np.all(np.isfinite(value)):
+        raise HipexError(f"{name} must be finite, got {value}")

@@ -1,0 +1,67 @@
+"""`hipex point`: the coefficients of one flight condition."""
+
+import numpy as np
+
+from hipex_ros.cli.common import (
+    add_json_argument,
+    add_mesh_arguments,
+    add_method_argument,
+    add_reference_arguments,
+    load_mesh_from_args,
+    print_json,
+    reference_from_args,
+)
+from hipex_ros.freestream import flight_conditions
+from hipex_ros.integration import evaluate, face_fields
+
+_UNITS = {
+    "altitude_m": "m", "velocity_mps": "m/s", "dynamic_pressure_pa": "Pa", "alpha_deg": "deg",
+    "beta_deg": "deg", "temperature_k": "K", "pressure_pa": "Pa", "density_kgm3": "kg/m^3",
+    "max_temperature_k": "K", "stagnation_temperature_k": "K",
+}
+
+
+def register(subparsers):
+    """Add the `point` sub-command."""
+    parser = subparsers.add_parser("point", help="coefficients at one flight condition",
+                                   description="Evaluate one flight condition (US76 "
+                                   "atmosphere at the altitude) on a mesh.")
+    add_mesh_arguments(parser)
+    add_method_argument(parser)
+    parser.add_argument("--altitude-m", type=float, required=True,
+                        help="geometric altitude, m (0 to 86 000)")
+    speed = parser.add_mutually_exclusive_group(required=True)
+    speed.add_argument("--velocity-mps", type=float, help="airspeed, m/s")
+    speed.add_argument("--mach", type=float, help="Mach number")
+    parser.add_argument("--alpha-deg", type=float, default=0.0, help="angle of attack, deg")
+    parser.add_argument("--beta-deg", type=float, default=0.0, help="sideslip angle, deg")
+    add_reference_arguments(parser)
+    parser.add_argument("--vtk", metavar="FILE", help="write per-face theta, Cp, p, T as VTK")
+    parser.add_argument("--png", metavar="FILE", help="draw Cp and T on the mesh as PNG")
+    add_json_argument(parser)
+    parser.set_defaults(func=run)
+
+
+def run(args):
+    """Evaluate and print one condition."""
+    mesh = load_mesh_from_args(args)
+    reference = reference_from_args(args)
+    conditions = flight_conditions(args.altitude_m, velocity_mps=args.velocity_mps,
+                                   mach=args.mach, alpha_rad=np.radians(args.alpha_deg),
+                                   beta_rad=np.radians(args.beta_deg))
+    row = evaluate(mesh, conditions, args.method, reference, gamma=args.gamma).row(0)
+    if args.vtk or args.png:
+        fields = face_fields(mesh, conditions, args.method, gamma=args.gamma)
+        if args.vtk:
+            from hipex_ros.output.vtk import write_vtk
+            write_vtk(args.vtk, mesh, fields)
+        if args.png:
+            from hipex_ros.output.surface import write_surface_png
+            write_surface_png(args.png, mesh, fields)
+    if args.json:
+        print_json(row)
+        return 0
+    for key, value in row.items():
+        text = value if isinstance(value, str) else f"{value:.6g}"
+        print(f"{key:26s} {text} {_UNITS.get(key, '')}".rstrip())
+    return 0
