@@ -1,0 +1,82 @@
+"""`hipex run`: every trajectory row x every alpha x every beta on a mesh, to a table."""
+
+import time
+
+from hipex_ros.cli.common import (
+    add_json_argument,
+    add_mesh_arguments,
+    add_method_argument,
+    add_reference_arguments,
+    load_mesh_from_args,
+    print_json,
+    reference_from_args,
+)
+from hipex_ros.errors import TableError
+from hipex_ros.output.tables import table_format, write_table
+from hipex_ros.trajectory.batch import load_trajectory, run_batch
+
+
+def check_plot_path(path):
+    """Raise TableError unless `path` (when given) names a PNG file."""
+    if path and not path.lower().endswith(".png"):
+        raise TableError(f"{path}: plots are written as PNG (use a .png suffix)")
+
+
+def register(subparsers):
+    """Add the `run` sub-command."""
+    parser = subparsers.add_parser(
+        "run", help="batch run over a trajectory table",
+        description="Evaluate every row of a trajectory table (altitude_m and velocity_mps or "
+        "mach) at every alpha and every beta; one output row each, the `point` keys as columns.")
+    add_mesh_arguments(parser)
+    parser.add_argument("--trajectory", required=True, metavar="FILE",
+                        help="trajectory table (.xlsx, .csv or .parquet), e.g. from "
+                        "`hipex trajectory`")
+    add_method_argument(parser)
+    parser.add_argument("--alpha-deg", type=float, nargs="+", default=[0.0], metavar="A",
+                        help="angles of attack, deg (default 0)")
+    parser.add_argument("--beta-deg", type=float, nargs="+", default=[0.0], metavar="B",
+                        help="sideslip angles, deg (default 0)")
+    add_reference_arguments(parser)
+    parser.add_argument("-o", "--output", required=True, metavar="FILE",
+                        help="results table: .xlsx, .csv or .parquet")
+    parser.add_argument("--plot", metavar="FILE.png",
+                        help="draw coefficients against altitude and against alpha as PNG")
+    parser.add_argument("--no-progress", action="store_true",
+                        help="never show a progress bar")
+    add_json_argument(parser)
+    parser.set_defaults(func=run)
+
+
+def run(args):
+    """Run the batch, write the table (and the plot)."""
+    table_format(args.output)
+    check_plot_path(args.plot)
+    trajectory = load_trajectory(args.trajectory)
+    mesh = load_mesh_from_args(args)
+    reference = reference_from_args(args)
+    start = time.perf_counter()
+    frame = run_batch(mesh, trajectory, args.method, reference, alpha_deg=args.alpha_deg,
+                      beta_deg=args.beta_deg, gamma=args.gamma,
+                      progress=False if args.no_progress else None)
+    elapsed = time.perf_counter() - start
+    path = write_table(frame, args.output)
+    plot = None
+    if args.plot:
+        from hipex_ros.output.plots import plot_batch
+        plot = str(plot_batch(frame, args.plot))
+    summary = {
+        "output": str(path), "rows": int(len(frame)), "trajectory": str(args.trajectory),
+        "trajectory_points": int(len(trajectory)), "alpha_deg": list(args.alpha_deg),
+        "beta_deg": list(args.beta_deg), "method": args.method, "faces": mesh.n_faces,
+        "elapsed_s": round(elapsed, 4), "plot": plot,
+    }
+    if args.json:
+        print_json(summary)
+        return 0
+    print(f"wrote {summary['rows']} rows ({summary['trajectory_points']} trajectory points x "
+          f"{len(args.alpha_deg)} alpha x {len(args.beta_deg)} beta, {args.method}, "
+          f"{mesh.n_faces} faces, {elapsed:.3g} s) to {path}")
+    if plot:
+        print(f"plot: {plot}")
+    return 0

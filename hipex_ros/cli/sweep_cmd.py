@@ -1,0 +1,74 @@
+"""`hipex sweep`: a Mach x alpha x beta aerodynamic table at fixed altitude or dynamic pressure."""
+
+from hipex_ros.cli.common import (
+    add_json_argument,
+    add_mesh_arguments,
+    add_method_argument,
+    add_reference_arguments,
+    load_mesh_from_args,
+    print_json,
+    reference_from_args,
+)
+from hipex_ros.cli.run_cmd import check_plot_path
+from hipex_ros.output.tables import table_format, write_table
+from hipex_ros.trajectory.batch import run_sweep
+
+
+def register(subparsers):
+    """Add the `sweep` sub-command."""
+    parser = subparsers.add_parser(
+        "sweep", help="Mach x alpha x beta table at fixed altitude or dynamic pressure",
+        description="Evaluate a grid of Mach numbers, angles of attack and sideslip angles, "
+        "at one altitude or at one dynamic pressure (altitude solved per Mach number), into "
+        "a table a simulator can interpolate.")
+    add_mesh_arguments(parser)
+    parser.add_argument("--mach", type=float, nargs="+", required=True, metavar="M",
+                        help="Mach numbers")
+    parser.add_argument("--alpha-deg", type=float, nargs="+", required=True, metavar="A",
+                        help="angles of attack, deg")
+    parser.add_argument("--beta-deg", type=float, nargs="+", default=[0.0], metavar="B",
+                        help="sideslip angles, deg (default 0)")
+    where = parser.add_mutually_exclusive_group(required=True)
+    where.add_argument("--altitude-m", type=float, help="geometric altitude of every point, m")
+    where.add_argument("--dynamic-pressure-pa", type=float,
+                       help="dynamic pressure of every point, Pa (altitude found per Mach)")
+    add_method_argument(parser)
+    add_reference_arguments(parser)
+    parser.add_argument("-o", "--output", required=True, metavar="FILE",
+                        help="results table: .xlsx, .csv or .parquet")
+    parser.add_argument("--plot", metavar="FILE.png",
+                        help="draw coefficients against alpha per Mach as PNG")
+    add_json_argument(parser)
+    parser.set_defaults(func=run)
+
+
+def run(args):
+    """Run the sweep, write the table (and the plot)."""
+    table_format(args.output)
+    check_plot_path(args.plot)
+    mesh = load_mesh_from_args(args)
+    reference = reference_from_args(args)
+    frame = run_sweep(mesh, args.mach, args.alpha_deg, args.beta_deg, args.method, reference,
+                      altitude_m=args.altitude_m, dynamic_pressure_pa=args.dynamic_pressure_pa,
+                      gamma=args.gamma)
+    path = write_table(frame, args.output)
+    plot = None
+    if args.plot:
+        from hipex_ros.output.plots import plot_sweep
+        plot = str(plot_sweep(frame, args.plot))
+    per_mach = len(args.alpha_deg) * len(args.beta_deg)
+    summary = {
+        "output": str(path), "rows": int(len(frame)), "mach": list(args.mach),
+        "alpha_deg": list(args.alpha_deg), "beta_deg": list(args.beta_deg),
+        "altitude_m": [float(h) for h in frame["altitude_m"].iloc[::per_mach]],
+        "dynamic_pressure_pa": args.dynamic_pressure_pa, "method": args.method,
+        "faces": mesh.n_faces, "plot": plot,
+    }
+    if args.json:
+        print_json(summary)
+        return 0
+    print(f"wrote {summary['rows']} rows ({len(args.mach)} Mach x {len(args.alpha_deg)} alpha "
+          f"x {len(args.beta_deg)} beta, {args.method}) to {path}")
+    if plot:
+        print(f"plot: {plot}")
+    return 0

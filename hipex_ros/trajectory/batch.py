@@ -1,0 +1,221 @@
+"""Batch runs: every trajectory point x every alpha x every beta; Mach x alpha x beta sweeps."""
+
+import math
+import sys
+
+import numpy as np
+import pandas as pd
+from scipy.optimize import brentq
+from tqdm import tqdm
+
+from hipex_ros.atmosphere import ALTITUDE_MAX_M, ALTITUDE_MIN_M, us76
+from hipex_ros.errors import AtmosphereRangeError, FlightConditionError, TableError
+from hipex_ros.freestream import check_flight_states, flight_conditions
+from hipex_ros.integration import evaluate, POINT_KEYS
+from hipex_ros.output.tables import read_table, require_columns
+
+#: face x condition products from which a run on a terminal shows a progress bar
+LARGE_WORK = 2.0e7
+#: number of condition chunks evaluated one after the other when progress is reported
+PROGRESS_CHUNKS = 20
+INDEX_COLUMN = "trajectory_index"
+BATCH_COLUMNS = (INDEX_COLUMN,) + tuple(POINT_KEYS)
+
+
+def _numeric_column(frame, column, name):
+    """Return a column as float64, raising TableError naming the file, column and bad row."""
+    values = pd.to_numeric(frame[column], errors="coerce").to_numpy(dtype=float)
+    bad = np.flatnonzero(~np.isfinite(values))
+    if bad.size:
+        row = int(bad[0])
+        raise TableError(f"{name}: column '{column}' row {row} is not a finite number "
+                         f"({frame[column].iloc[row]!r}; {bad.size} bad row(s))")
+    return values
+
+
+def _trajectory_arrays(frame, name):
+    """Return (altitude_m, velocity_mps or None, mach or None) of a trajectory table."""
+    require_columns(frame, ("altitude_m",), name)
+    if "velocity_mps" not in frame.columns and "mach" not in frame.columns:
+        have = ", ".join(map(str, frame.columns)) or "none"
+        raise TableError(f"{name}: missing column 'velocity_mps' (or 'mach'); "
+                         f"columns present: {have}")
+    if len(frame) == 0:
+        raise TableError(f"{name}: the trajectory has no rows")
+    altitude = _numeric_column(frame, "altitude_m", name)
+    if "velocity_mps" in frame.columns:
+        return altitude, _numeric_column(frame, "velocity_mps", name), None
+    return altitude, None, _numeric_column(frame, "mach", name)
+
+
+def load_trajectory(path):
+    """
+    Read a trajectory table (XLSX, CSV or Parquet by suffix).
+
+    It needs an `altitude_m` column and a `velocity_mps` or a `mach` column, all finite
+    numbers; otherwise TableError names the file and the column. Fully empty rows are dropped.
+    """
+    frame = read_table(path).dropna(how="all").reset_index(drop=True)
+    _trajectory_arrays(frame, str(path))
+    return frame
+
+
+def _angles_rad(name, values_deg):
+    """Return a 1-D float array of angles in radians from degrees, refusing an empty list."""
+    values = np.atleast_1d(np.asarray(values_deg, dtype=float)).ravel()
+    if values.size == 0:
+        raise FlightConditionError(f"{name} needs at least one value")
+    return np.radians(values)
+
+
+def _check_states(altitude, velocity, mach, alpha, beta, describe):
+    """Raise FlightConditionError for the first condition check_flight_states rejects."""
+    if velocity is None:
+        in_range = np.isfinite(altitude) & (altitude >= ALTITUDE_MIN_M) & (
+            altitude <= ALTITUDE_MAX_M)
+        a = np.full(altitude.shape, 300.0)  # only for rows the altitude check rejects anyway
+        if in_range.any():
+            a[in_range] = np.asarray(us76(altitude[in_range]).speed_of_sound_mps, dtype=float)
+        velocity = mach * a
+    reasons = np.asarray(check_flight_states(altitude, velocity, alpha, beta))
+    bad = np.flatnonzero(reasons != "")
+    if bad.size:
+        i = int(bad[0])
+        raise FlightConditionError(
+            f"{describe(i)}: {reasons[i]} ({bad.size} of {reasons.size} conditions rejected)")
+
+
+def _evaluate_product(mesh, altitude, velocity, mach, alpha, beta, method, reference, gamma,
+                      progress, desc):
+    """Evaluate the conditions in one evaluate() call, or in a few big chunks for progress."""
+    total = altitude.size
+    work = float(total) * len(mesh.faces)
+    callback = progress if callable(progress) and progress is not True else None
+    show_bar = progress is True or (
+        progress is None and work >= LARGE_WORK and sys.stderr.isatty())
+    if (show_bar or callback is not None) and total > 1:
+        bounds = np.unique(np.linspace(0, total, min(PROGRESS_CHUNKS, total) + 1).round()
+                           .astype(int))
+    else:
+        bounds = np.array([0, total])
+    frames = []
+    with tqdm(total=total, desc=desc, unit="cond", disable=not show_bar, leave=False,
+              file=sys.stderr) as bar:
+        for lo, hi in zip(bounds[:-1], bounds[1:]):
+            fc = flight_conditions(
+                altitude[lo:hi],
+                velocity_mps=None if velocity is None else velocity[lo:hi],
+                mach=None if mach is None else mach[lo:hi],
+                alpha_rad=alpha[lo:hi], beta_rad=beta[lo:hi])
+            result = evaluate(mesh, fc, method=method, reference=reference, gamma=gamma)
+            frames.append(result.to_frame())
+            bar.update(int(hi - lo))
+            if callback is not None:
+                callback(int(hi), int(total))
+    frame = frames[0] if len(frames) == 1 else pd.concat(frames, ignore_index=True)
+    return frame.reset_index(drop=True)
+
+
+def run_batch(mesh, trajectory, method, reference, alpha_deg=(0.0,), beta_deg=(0.0,),
+              gamma=1.4, progress=None):
+    """
+    Evaluate every trajectory row x every alpha x every beta on `mesh`.
+
+    `trajectory` is a DataFrame with `altitude_m` and `velocity_mps` (or `mach`). Rows come
+    trajectory-major, then alpha, then beta; the columns are `trajectory_index` (the 0-based
+    trajectory row) followed by POINT_KEYS. All conditions go to one evaluate() call, except
+    when progress is reported: `progress` None shows a tqdm bar when stderr is a terminal and
+    the run is large, True always shows it, False never; a callable is called as
+    progress(done, total) after each of a few big chunks of conditions.
+    """
+    altitude_t, velocity_t, mach_t = _trajectory_arrays(trajectory, "trajectory")
+    alpha_a = _angles_rad("alpha_deg", alpha_deg)
+    beta_b = _angles_rad("beta_deg", beta_deg)
+    n_t, n_a, n_b = altitude_t.size, alpha_a.size, beta_b.size
+    per_row = n_a * n_b
+    altitude = np.repeat(altitude_t, per_row)
+    velocity = None if velocity_t is None else np.repeat(velocity_t, per_row)
+    mach = None if mach_t is None else np.repeat(mach_t, per_row)
+    alpha = np.tile(np.repeat(alpha_a, n_b), n_t)
+    beta = np.tile(beta_b, n_t * n_a)
+
+    def describe(i):
+        return (f"trajectory row {i // per_row} (altitude_m={altitude[i]:g}, "
+                f"alpha_deg={math.degrees(alpha[i]):g}, beta_deg={math.degrees(beta[i]):g})")
+
+    _check_states(altitude, velocity, mach, alpha, beta, describe)
+    frame = _evaluate_product(mesh, altitude, velocity, mach, alpha, beta, method, reference,
+                              gamma, progress, "hipex run")
+    frame.insert(0, INDEX_COLUMN, np.repeat(np.arange(n_t, dtype=np.int64), per_row))
+    return frame
+
+
+def altitude_for_dynamic_pressure(dynamic_pressure_pa, mach, gamma=1.4):
+    """
+    Return, per Mach number, the US76 altitude (m) where flight has the given dynamic pressure.
+
+    Source: q = gamma p M^2 / 2 (NACA Report 1135, perfect gas: q = rho V^2 / 2 with
+    a^2 = gamma p / rho), solved for p(h) of the US Standard Atmosphere 1976 by Brent's
+    method (scipy.optimize.brentq) on log p.
+    """
+    q = float(dynamic_pressure_pa)
+    if not np.isfinite(q) or q <= 0.0:
+        raise FlightConditionError(f"dynamic pressure must be finite and > 0, got {q!r}")
+    mach = np.atleast_1d(np.asarray(mach, dtype=float)).ravel()
+    if not np.all(np.isfinite(mach)) or np.any(mach <= 0.0):
+        raise FlightConditionError(f"Mach numbers must be finite and > 0, got {mach.tolist()}")
+    edges = np.asarray(us76(np.array([ALTITUDE_MIN_M, ALTITUDE_MAX_M])).pressure_pa, dtype=float)
+    log_lo, log_hi = math.log(edges[1]), math.log(edges[0])
+    target = 2.0 * q / (gamma * mach ** 2)
+    altitude = np.empty_like(mach)
+    for i, p_target in enumerate(target):  # one scalar root per Mach value (setup, not hot)
+        log_target = math.log(p_target)
+        if not log_lo <= log_target <= log_hi:
+            raise AtmosphereRangeError(
+                f"dynamic pressure {q:g} Pa at Mach {mach[i]:g} needs a static pressure of "
+                f"{p_target:g} Pa, outside the US76 range {edges[1]:g}..{edges[0]:g} Pa "
+                f"({ALTITUDE_MIN_M:g}..{ALTITUDE_MAX_M:g} m)")
+
+        def residual(h, log_target=log_target):
+            return math.log(float(np.asarray(us76(np.array([h])).pressure_pa)[0])) - log_target
+
+        altitude[i] = brentq(residual, ALTITUDE_MIN_M, ALTITUDE_MAX_M, xtol=1e-7, rtol=1e-12)
+    return altitude
+
+
+def run_sweep(mesh, mach, alpha_deg, beta_deg, method, reference, altitude_m=None,
+              dynamic_pressure_pa=None, gamma=1.4, progress=None):
+    """
+    Evaluate a Mach x alpha x beta grid, an aerodynamic table a simulator interpolates.
+
+    Exactly one of `altitude_m` (all points at that altitude) and `dynamic_pressure_pa` (the
+    altitude of each Mach number solved from q = gamma p M^2 / 2, see
+    altitude_for_dynamic_pressure) is given. Rows come Mach-major, then alpha, then beta;
+    the columns are POINT_KEYS. `progress` is as in run_batch.
+    """
+    if (altitude_m is None) == (dynamic_pressure_pa is None):
+        raise FlightConditionError(
+            "give exactly one of altitude_m and dynamic_pressure_pa for a sweep")
+    mach_m = np.atleast_1d(np.asarray(mach, dtype=float)).ravel()
+    if mach_m.size == 0:
+        raise FlightConditionError("mach needs at least one value")
+    alpha_a = _angles_rad("alpha_deg", alpha_deg)
+    beta_b = _angles_rad("beta_deg", beta_deg)
+    if dynamic_pressure_pa is None:
+        altitude_m = float(altitude_m)
+        altitude_per_mach = np.full(mach_m.shape, altitude_m)
+    else:
+        altitude_per_mach = altitude_for_dynamic_pressure(dynamic_pressure_pa, mach_m, gamma)
+    per_mach = alpha_a.size * beta_b.size
+    altitude = np.repeat(altitude_per_mach, per_mach)
+    mach_c = np.repeat(mach_m, per_mach)
+    alpha = np.tile(np.repeat(alpha_a, beta_b.size), mach_m.size)
+    beta = np.tile(beta_b, mach_m.size * alpha_a.size)
+
+    def describe(i):
+        return (f"sweep point Mach {mach_c[i]:g}, alpha_deg={math.degrees(alpha[i]):g}, "
+                f"beta_deg={math.degrees(beta[i]):g} at altitude_m={altitude[i]:g}")
+
+    _check_states(altitude, None, mach_c, alpha, beta, describe)
+    return _evaluate_product(mesh, altitude, None, mach_c, alpha, beta, method, reference, gamma,
+                             progress, "hipex sweep")

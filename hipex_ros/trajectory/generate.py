@@ -1,0 +1,74 @@
+"""Trajectories at constant dynamic pressure, Reynolds number or Mach number through the US76."""
+
+import numpy as np
+import pandas as pd
+
+from hipex_ros.atmosphere import us76
+from hipex_ros.errors import FlightConditionError
+
+KINDS = ("constant-q", "constant-reynolds", "constant-mach")
+COLUMNS = ("altitude_m", "velocity_mps", "mach", "dynamic_pressure_pa", "reynolds",
+           "temperature_k", "pressure_pa", "density_kgm3", "viscosity_pas")
+
+
+def _positive(name, value):
+    """Return `value` as a float, raising FlightConditionError unless finite and > 0."""
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise FlightConditionError(f"{name} must be a number, got {value!r}") from None
+    if not np.isfinite(value) or value <= 0.0:
+        raise FlightConditionError(f"{name} must be finite and > 0, got {value!r}")
+    return value
+
+
+def generate_trajectory(kind, value, from_altitude_m, to_altitude_m, points, length_m=1.0):
+    """
+    Tabulate a trajectory at `points` altitudes evenly spaced between two altitudes.
+
+    Altitudes run from `from_altitude_m` to `to_altitude_m` (m, geometric). Source: the
+    definitions q = rho V^2 / 2, M = V / a, Re = rho V L / mu with the US Standard
+    Atmosphere 1976 (NOAA-S/T 76-1562) state at each altitude. `kind` is one of KINDS and
+    `value` the dynamic pressure (Pa), Reynolds number (on `length_m`) or Mach number held
+    constant. Returns a DataFrame whose columns are exactly COLUMNS, one row per point.
+    """
+    if kind not in KINDS:
+        raise FlightConditionError(
+            f"unknown trajectory kind {kind!r} (use one of {', '.join(KINDS)})")
+    value = _positive({"constant-q": "dynamic pressure",
+                       "constant-reynolds": "Reynolds number",
+                       "constant-mach": "Mach number"}[kind], value)
+    length_m = _positive("reference length", length_m)
+    try:
+        valid = not isinstance(points, bool) and int(points) == points and (
+            points >= 2 or (points == 1 and from_altitude_m == to_altitude_m))
+    except (TypeError, ValueError):
+        valid = False
+    if not valid:
+        raise FlightConditionError(
+            f"points must be an integer >= 2 (1 only when both altitudes are equal), "
+            f"got {points!r}")
+    altitude = np.linspace(float(from_altitude_m), float(to_altitude_m), int(points))
+    atm = us76(altitude)
+    rho = np.asarray(atm.density_kgm3, dtype=float)
+    mu = np.asarray(atm.viscosity_pas, dtype=float)
+    a = np.asarray(atm.speed_of_sound_mps, dtype=float)
+    if kind == "constant-q":
+        velocity = np.sqrt(2.0 * value / rho)
+    elif kind == "constant-mach":
+        velocity = value * a
+    else:
+        velocity = value * mu / (rho * length_m)
+    columns = {
+        "altitude_m": altitude,
+        "velocity_mps": velocity,
+        "mach": velocity / a,
+        "dynamic_pressure_pa": 0.5 * rho * velocity ** 2,
+        "reynolds": rho * velocity * length_m / mu,
+        "temperature_k": np.asarray(atm.temperature_k, dtype=float),
+        "pressure_pa": np.asarray(atm.pressure_pa, dtype=float),
+        "density_kgm3": rho,
+        "viscosity_pas": mu,
+    }
+    return pd.DataFrame({name: np.broadcast_to(columns[name], altitude.shape).astype(float)
+                         for name in COLUMNS})
