@@ -10,7 +10,8 @@ setup(
     name=package_name,
     version="0.1.0",
     packages=find_packages(exclude=["test", "test.*"]),
-    package_data={package_name: ["data/meshes/*.stl", "data/bags/*/*"]},
+    package_data={package_name: ["data/meshes/*.stl", "data/bags/*/*", "validation/data/*.csv",
+                                 "validation/data/README.md"]},
     include_package_data=True,
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),

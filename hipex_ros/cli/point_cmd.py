@@ -57,7 +57,7 @@ def run(args):
             write_vtk(args.vtk, mesh, fields)
         if args.png:
             from hipex_ros.output.surface import write_surface_png
-            write_surface_png(args.png, mesh, fields)
+            write_surface_png(args.png, mesh, fields, quantity=("cp", "temperature_k"))
     if args.json:
         print_json(row)
         return 0
