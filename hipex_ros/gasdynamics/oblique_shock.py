@@ -15,7 +15,7 @@ from hipex_ros.errors import FlightConditionError
 from hipex_ros.gasdynamics.normal_shock import check_mach_gamma
 
 #: Elements per block of the vectorized solvers (temporaries of one block stay in cache).
-BLOCK_ELEMENTS = 1 << 14
+BLOCK_ELEMENTS = 1 << 15
 _THIRD = 1.0 / 3.0
 _TINY = 1.0e-30  # floor of M^2 - 1 so that M = 1 gives finite coefficients
 
