@@ -8,7 +8,10 @@ of conditions x faces so that memory stays bounded for meshes of millions of fac
 """
 
 from collections.abc import Mapping
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
+import os
+import threading
 
 import numpy as np
 
@@ -99,6 +102,21 @@ def _sin_theta(mesh_normals, conditions):
     return body_velocity_direction(conditions.alpha_rad, conditions.beta_rad) @ mesh_normals.T
 
 
+_POOL = []
+_POOL_LOCK = threading.Lock()
+
+
+def _thread_pool():
+    """The shared worker pool of `evaluate` (HIPEX_THREADS threads, default: usable cores)."""
+    with _POOL_LOCK:
+        if _POOL:
+            return _POOL[0]
+        threads = int(os.environ.get("HIPEX_THREADS", "0")) or len(os.sched_getaffinity(0))
+        _POOL.append(ThreadPoolExecutor(max_workers=max(1, threads),
+                                        thread_name_prefix="hipex-evaluate"))
+        return _POOL[0]
+
+
 def _face_loads(mesh, moment_ref_m):
     """Cached per mesh: [n A, (c - r_ref) x n A] (F, 6) and the (3, F) normals, C-contiguous."""
     key = ("loads", tuple(float(x) for x in moment_ref_m))
@@ -136,19 +154,32 @@ def evaluate(mesh, conditions, method, reference, gamma=1.4, block_elements=BLOC
     detached_area = np.zeros(n_cond)
     face_step = min(n_face, block_elements)
     cond_step = max(1, block_elements // face_step)
-    for f0 in range(0, n_face, face_step):
-        f1 = min(n_face, f0 + face_step)
-        for c0 in range(0, n_cond, cond_step):
-            c1 = min(n_cond, c0 + cond_step)
-            sin_theta = direction[c0:c1] @ normals_t[:, f0:f1]
-            np.maximum(max_sin[c0:c1], sin_theta.max(axis=1), out=max_sin[c0:c1])
-            np.maximum(sin_theta, 0.0, out=sin_theta)
-            cp, detached = law.cp(sin_theta, mach[c0:c1, None], gamma)
-            sums[c0:c1] += cp @ loads[f0:f1]
-            np.maximum(max_cp[c0:c1], cp.max(axis=1), out=max_cp[c0:c1])
-            if detached is not None and detached.any():
-                detached_count[c0:c1] += np.count_nonzero(detached, axis=1)
-                detached_area[c0:c1] += np.where(detached, mesh.areas[f0:f1], 0.0).sum(axis=1)
+    blocks = [(c0, min(n_cond, c0 + cond_step), f0, min(n_face, f0 + face_step))
+              for f0 in range(0, n_face, face_step) for c0 in range(0, n_cond, cond_step)]
+
+    def block(bounds):
+        c0, c1, f0, f1 = bounds
+        sin_theta = direction[c0:c1] @ normals_t[:, f0:f1]
+        top = sin_theta.max(axis=1)
+        np.maximum(sin_theta, 0.0, out=sin_theta)
+        cp, detached = law.cp(sin_theta, mach[c0:c1, None], gamma)
+        count = area = None
+        if detached is not None and detached.any():
+            count = np.count_nonzero(detached, axis=1)
+            area = np.where(detached, mesh.areas[f0:f1], 0.0).sum(axis=1)
+        return bounds, cp @ loads[f0:f1], cp.max(axis=1), top, count, area
+
+    # Blocks are independent: numpy releases the GIL in its kernels, so threads use the cores.
+    # The partial results are reduced here, in one thread.
+    pool = _thread_pool() if len(blocks) > 1 else None
+    for (c0, c1, _, _), part, part_cp, part_sin, count, area in (
+            pool.map(block, blocks) if pool else map(block, blocks)):
+        sums[c0:c1] += part
+        np.maximum(max_cp[c0:c1], part_cp, out=max_cp[c0:c1])
+        np.maximum(max_sin[c0:c1], part_sin, out=max_sin[c0:c1])
+        if count is not None:
+            detached_count[c0:c1] += count
+            detached_area[c0:c1] += area
 
     body = -sums[:, :3] / reference.area_m2
     moment = -sums[:, 3:] / (reference.area_m2 * reference.length_m)
