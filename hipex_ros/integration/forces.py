@@ -157,11 +157,18 @@ def evaluate(mesh, conditions, method, reference, gamma=1.4, block_elements=BLOC
     blocks = [(c0, min(n_cond, c0 + cond_step), f0, min(n_face, f0 + face_step))
               for f0 in range(0, n_face, face_step) for c0 in range(0, n_cond, cond_step)]
 
+    k = None if law.sin2_coefficient is None else law.sin2_coefficient(mach, gamma)
+
     def block(bounds):
         c0, c1, f0, f1 = bounds
         sin_theta = direction[c0:c1] @ normals_t[:, f0:f1]
         top = sin_theta.max(axis=1)
         np.maximum(sin_theta, 0.0, out=sin_theta)
+        if k is not None:  # Cp = k sin^2(theta): sum sin^2 n A, scale the (c, 6) sums by k
+            np.square(sin_theta, out=sin_theta)
+            kc = k[c0:c1]
+            return (bounds, (sin_theta @ loads[f0:f1]) * kc[:, None],
+                    kc * np.square(np.maximum(top, 0.0)), top, None, None)
         cp, detached = law.cp(sin_theta, mach[c0:c1, None], gamma)
         count = area = None
         if detached is not None and detached.any():

@@ -6,10 +6,14 @@ A method maps the local inclination of every face to its pressure coefficient:
 clipped to >= 0 (shadow faces carry 0), `mach` a (C, 1) array and `gamma` a float; `cp` is
 (C, F) and `detached` a (C, F) bool array of faces where the method fell back beyond the shock
 detachment angle, or None if the method has no such notion.
+
+A law of the form Cp = k(M, gamma) sin^2(theta) (the Newtonian family) may also register
+`sin2_coefficient(mach, gamma) -> k`; the integration then sums sin^2(theta) n A once and scales
+the sum, which saves two passes over the conditions x faces array.  `cp` stays the definition.
 """
 
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, Optional
 
 from hipex_ros.errors import HipexError
 
@@ -21,15 +25,17 @@ class Method:
     name: str
     cp: Callable
     description: str
+    sin2_coefficient: Optional[Callable] = None
 
 
 METHODS = {}
 
 
-def register_method(name, description):
+def register_method(name, description, sin2_coefficient=None):
     """Register the decorated function as the Cp law called `name`."""
     def decorate(function):
-        METHODS[name] = Method(name=name, cp=function, description=description)
+        METHODS[name] = Method(name=name, cp=function, description=description,
+                               sin2_coefficient=sin2_coefficient)
         return function
     return decorate
 
