@@ -1,0 +1,29 @@
+# Parameters of hipex_ros aero_node (DESIGN.md section 3).
+# Use: hipex-aero-node --ros-args --params-file config/aero_node.yaml
+# Floating-point parameters must be written with a decimal point (1.0, not 1).
+/**:
+  ros__parameters:
+    # Mesh (read-only, loaded once at start-up). "" = the bundled default vehicle.
+    mesh_path: ""
+    mesh_units: "m"                      # m, cm, mm, in or ft
+    mesh_rotation_deg: [0.0, 0.0, 0.0]   # roll, pitch, yaw into body FRD axes
+    # Reference values of the coefficients (bundled vehicle: 0.5 m^2, 1.0 m).
+    reference_area: 0.5                  # m^2
+    reference_length: 1.0                # m
+    moment_reference: [0.0, 0.0, 0.0]    # m, body FRD
+    method: "modified-newtonian"         # newtonian, modified-newtonian, tangent-wedge
+    gamma: 1.4
+    body_frame_id: "base_link"
+    origin_altitude: 0.0                 # m, added to Odometry pose z
+    publish_markers: true
+    marker_period: 1.0                   # s
+    # Batch run by the ~/run_trajectory service.
+    trajectory:
+      kind: "constant-q"                 # constant-q, constant-reynolds, constant-mach
+      value: 50000.0                     # Pa, Reynolds number or Mach number after kind
+      from_altitude: 30000.0             # m
+      to_altitude: 60000.0               # m
+      points: 10
+      alpha_deg: [0.0, 5.0, 10.0]
+      beta_deg: [0.0]
+      output: "hipex_trajectory.csv"     # .csv, .xlsx or .parquet

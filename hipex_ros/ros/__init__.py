@@ -1,0 +1,6 @@
+"""
+ROS 2 adapter of hipex_ros: the `aero_node` node (rclpy), its parameters and messages.
+
+Only this package (and hipex_ros.bag) imports rclpy; the physics comes from the core.
+Entry point: hipex_ros.ros.aero_node.main (console script `hipex-aero-node`).
+"""

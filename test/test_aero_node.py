@@ -1,0 +1,506 @@
+"""
+Tests of the aero node over a private rclpy context (no launch, no other processes).
+
+Each test gets its own rclpy Context, ROS_DOMAIN_ID and ROS_AUTOMATIC_DISCOVERY_RANGE=OFF, a
+node under test and a probe node spun by one SingleThreadedExecutor in a background thread.
+Numbers are compared with the core called directly (the node is a thin adapter), physics with
+analytic results (Newtonian sphere).
+"""
+
+import math
+import os
+import random
+import threading
+import time
+
+from hipex_ros.errors import MeshError
+from hipex_ros.freestream import flight_conditions
+from hipex_ros.geometry import load_mesh
+from hipex_ros.integration import evaluate, Reference
+from hipex_ros.ros import aero_node as aero_node_module
+from hipex_ros.ros import messages
+from hipex_ros.ros.aero_node import AeroNode, BATCH_STATUS, EVALUATION_STATUS, MESH_STATUS
+from hipex_ros.trajectory import generate_trajectory
+import numpy as np
+import pandas as pd
+import pytest
+import rclpy
+from rclpy.context import Context
+from rclpy.exceptions import InvalidParameterValueException
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from rclpy.parameter_client import AsyncParameterClient
+from rclpy.qos import qos_profile_sensor_data, QoSProfile
+
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import Vector3Stamped, WrenchStamped
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import Temperature
+from std_msgs.msg import Float64MultiArray
+from std_srvs.srv import Trigger
+from visualization_msgs.msg import MarkerArray
+import trimesh
+
+TIMEOUT_S = 10.0
+RADIUS_M = 0.5
+GOOD_STATE = (30000.0, 2000.0, 0.1, -0.05)   # altitude m, airspeed m/s, alpha rad, beta rad
+
+OUTPUTS = {
+    "coefficients": ("aero/coefficients", Float64MultiArray),
+    "body": ("aero/body_coefficients", Vector3Stamped),
+    "wind": ("aero/wind_coefficients", Vector3Stamped),
+    "moment": ("aero/moment_coefficients", Vector3Stamped),
+    "wrench": ("aero/wrench", WrenchStamped),
+    "temperature": ("aero/max_temperature", Temperature),
+}
+
+
+def wait_for(predicate, timeout=TIMEOUT_S, what="condition"):
+    """Poll predicate until true; fail the test after timeout seconds."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if predicate():
+            return
+        time.sleep(0.005)
+    raise AssertionError(f"timed out waiting for {what}")
+
+
+@pytest.fixture(scope="module")
+def sphere_stl(tmp_path_factory):
+    """Icosphere (320 faces, radius 0.5 m) written as STL."""
+    path = tmp_path_factory.mktemp("mesh") / "sphere.stl"
+    trimesh.creation.icosphere(subdivisions=2, radius=RADIUS_M).export(path)
+    return str(path)
+
+
+@pytest.fixture
+def ros_context(monkeypatch):
+    """Private rclpy context on its own domain, discovery off (in-process only)."""
+    domain = random.Random(f"{os.getpid()}-{time.time_ns()}").randrange(120, 230)
+    monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "OFF")
+    monkeypatch.setenv("ROS_DOMAIN_ID", str(domain))
+    ctx = Context()
+    rclpy.init(context=ctx, domain_id=domain)
+    yield ctx
+    rclpy.shutdown(context=ctx)
+
+
+class Harness:
+    """An AeroNode, a probe node recording every output, and an executor thread."""
+
+    def __init__(self, ctx, overrides):
+        """Create the nodes and start spinning."""
+        self.ctx = ctx
+        self.node = AeroNode(context=ctx, parameter_overrides=[
+            Parameter(name, value=value) for name, value in overrides.items()])
+        self.probe = rclpy.create_node("probe", context=ctx)
+        self.lock = threading.Lock()
+        self.received = {key: [] for key in list(OUTPUTS) + ["surface", "diagnostics"]}
+        qos = QoSProfile(depth=100)
+        for key, (topic, kind) in OUTPUTS.items():
+            self.probe.create_subscription(kind, topic, self._recorder(key), qos)
+        self.probe.create_subscription(MarkerArray, "aero/surface", self._recorder("surface"),
+                                       aero_node_module.MARKER_QOS)
+        self.probe.create_subscription(DiagnosticArray, "/diagnostics",
+                                       self._recorder("diagnostics"), qos)
+        self.pub_state = self.probe.create_publisher(Float64MultiArray, "flight_state",
+                                                     qos_profile_sensor_data)
+        self.pub_odom = self.probe.create_publisher(Odometry, "odom", qos_profile_sensor_data)
+        self.executor = SingleThreadedExecutor(context=ctx)
+        self.executor.add_node(self.node)
+        self.executor.add_node(self.probe)
+        self._stop = threading.Event()
+        self.paused, self.idle = threading.Event(), threading.Event()
+        self._thread = threading.Thread(target=self._spin, daemon=True)
+        self._thread.start()
+        wait_for(lambda: self.pub_state.get_subscription_count() >= 1
+                 and self.pub_odom.get_subscription_count() >= 1, what="input matching")
+        wait_for(lambda: self.node.pub_coefficients.get_subscription_count() >= 1
+                 and self.node.pub_temperature.get_subscription_count() >= 1,
+                 what="output matching")
+
+    def _spin(self):
+        while not self._stop.is_set() and self.ctx.ok():
+            if self.paused.is_set():
+                self.idle.set()
+                time.sleep(0.002)
+                continue
+            self.idle.clear()
+            self.executor.spin_once(timeout_sec=0.02)
+
+    def pause(self):
+        """Stop running callbacks (inputs then queue in the middleware)."""
+        self.paused.set()
+        wait_for(self.idle.is_set, what="executor pause")
+
+    def resume(self):
+        """Run callbacks again."""
+        self.paused.clear()
+
+    def _recorder(self, key):
+        def record(msg):
+            with self.lock:
+                self.received[key].append(msg)
+        return record
+
+    def count(self, key):
+        """Return how many messages of one output arrived."""
+        with self.lock:
+            return len(self.received[key])
+
+    def last(self, key):
+        """Return the last message of one output."""
+        with self.lock:
+            return self.received[key][-1]
+
+    def publish_and_wait(self, state):
+        """Publish a flight state and wait for the full set of outputs it answers."""
+        before = {key: self.count(key) for key in OUTPUTS}
+        self.pub_state.publish(messages.flight_state_message(*state))
+        wait_for(lambda: all(self.count(k) > before[k] for k in OUTPUTS), what="all outputs")
+
+    def diagnostics_after(self, evaluations=None, rejections=None):
+        """Wait for a /diagnostics message showing the given counts; return it."""
+        def matches():
+            if not self.count("diagnostics"):
+                return False
+            values = messages.diagnostic_values(self.last("diagnostics"), EVALUATION_STATUS)
+            return ((evaluations is None or values["evaluations"] == str(evaluations)) and
+                    (rejections is None or values["rejections"] == str(rejections)))
+        wait_for(matches, timeout=5.0, what="diagnostics")
+        return self.last("diagnostics")
+
+    def close(self):
+        """Stop spinning and destroy the nodes."""
+        self._stop.set()
+        self._thread.join(timeout=5.0)
+        self.executor.shutdown(timeout_sec=1.0)
+        self.node.destroy_node()
+        self.probe.destroy_node()
+
+
+@pytest.fixture
+def make_harness(ros_context, sphere_stl):
+    """Make Harnesses with parameter overrides (mesh: the test sphere)."""
+    made = []
+
+    def make(**overrides):
+        overrides.setdefault("mesh_path", sphere_stl)
+        overrides.setdefault("publish_markers", False)
+        harness = Harness(ros_context, {k.replace("__", "."): v for k, v in overrides.items()})
+        made.append(harness)
+        return harness
+    yield make
+    for harness in made:
+        harness.close()
+
+
+def direct(mesh_path, state, method, reference, gamma=1.4):
+    """Call the core directly: one evaluate() of a flight state; return (row, result)."""
+    mesh = load_mesh(mesh_path)
+    altitude, airspeed, alpha, beta = state
+    conditions = flight_conditions(altitude, velocity_mps=airspeed, alpha_rad=alpha,
+                                   beta_rad=beta)
+    result = evaluate(mesh, conditions, method=method, reference=reference, gamma=gamma)
+    return result.row(0), result
+
+
+def test_flight_state_outputs_equal_the_engine(make_harness, sphere_stl):
+    """All outputs arrive with one stamp, and every number is the core's."""
+    moment_ref = [0.1, 0.05, -0.02]
+    h = make_harness(method="tangent-wedge", reference_area=0.3, reference_length=0.8,
+                     moment_reference=moment_ref, gamma=1.3, body_frame_id="vehicle",
+                     publish_markers=True, marker_period=1000.0)
+    h.publish_and_wait(GOOD_STATE)
+    ref = Reference(area_m2=0.3, length_m=0.8, moment_ref_m=tuple(moment_ref))
+    row, result = direct(sphere_stl, GOOD_STATE, "tangent-wedge", ref, gamma=1.3)
+
+    coeff = h.last("coefficients")
+    assert messages.array_labels(coeff) == messages.COEFFICIENT_KEYS
+    np.testing.assert_allclose(coeff.data, [row[k] for k in messages.COEFFICIENT_KEYS],
+                               rtol=1e-12, atol=1e-12)
+    body, wind, moment = h.last("body"), h.last("wind"), h.last("moment")
+    wrench, temp = h.last("wrench"), h.last("temperature")
+    stamps = {(m.header.stamp.sec, m.header.stamp.nanosec)
+              for m in (body, wind, moment, wrench, temp)}
+    assert len(stamps) == 1
+    assert body.header.frame_id == "vehicle_frd" and moment.header.frame_id == "vehicle_frd"
+    assert wind.header.frame_id == "wind" and wrench.header.frame_id == "vehicle"
+    np.testing.assert_allclose([body.vector.x, body.vector.y, body.vector.z],
+                               [row["CX"], row["CY"], row["CZ"]], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose([wind.vector.x, wind.vector.y, wind.vector.z],
+                               [row["CD"], row["CYw"], row["CL"]], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose([moment.vector.x, moment.vector.y, moment.vector.z],
+                               [row["Cl"], row["Cm"], row["Cn"]], rtol=1e-12, atol=1e-12)
+    force_frd, moment_frd = result.force_n[0], result.moment_nm[0]
+    flu = np.array([1.0, -1.0, -1.0])
+    f, m = wrench.wrench.force, wrench.wrench.torque
+    np.testing.assert_allclose([f.x, f.y, f.z], force_frd * flu, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose([m.x, m.y, m.z], moment_frd * flu, rtol=1e-12, atol=1e-9)
+    # Dimensional force = coefficient x q S.
+    q = row["dynamic_pressure_pa"]
+    np.testing.assert_allclose(f.x, row["CX"] * q * 0.3, rtol=1e-9)
+    assert temp.temperature == pytest.approx(row["max_temperature_k"] - 273.15, rel=1e-12)
+
+    wait_for(lambda: h.count("surface") >= 1, what="surface markers")
+    marker = h.last("surface").markers[0]
+    assert marker.type == marker.TRIANGLE_LIST and marker.header.frame_id == "vehicle"
+    assert len(marker.points) == len(marker.colors) == 3 * 320
+    # marker_period = 1000 s: more inputs, no second marker array.
+    h.publish_and_wait(GOOD_STATE)
+    h.publish_and_wait(GOOD_STATE)
+    diag = h.diagnostics_after(evaluations=3, rejections=0)
+    assert h.count("surface") == 1
+    mesh_values = messages.diagnostic_values(diag, MESH_STATUS)
+    assert mesh_values["faces"] == "320" and mesh_values["path"] == sphere_stl
+    assert messages.diagnostic_values(diag, BATCH_STATUS)["state"] == "idle"
+
+
+def test_newtonian_sphere_drag_is_one(make_harness):
+    """Newtonian sphere: CD = 1 on the frontal area pi r^2 (Anderson, Hypersonic, 3.4)."""
+    h = make_harness(method="newtonian", reference_area=math.pi * RADIUS_M ** 2)
+    h.publish_and_wait((40000.0, 3000.0, 0.2, 0.1))
+    coeff = dict(zip(messages.COEFFICIENT_KEYS, h.last("coefficients").data))
+    assert coeff["CD"] == pytest.approx(1.0, rel=0.03)    # faceted sphere: a few percent
+    assert coeff["CL"] == pytest.approx(0.0, abs=0.02)
+    assert coeff["max_cp"] == pytest.approx(2.0, rel=0.01)
+
+
+def test_odometry_gives_hand_computed_air_data(make_harness, sphere_stl):
+    """Odometry FLU twist: V, alpha = atan2(-z, x), beta = asin(-y / V), altitude = origin + z."""
+    h = make_harness(origin_altitude=30000.0, method="modified-newtonian",
+                     moment_reference=[0.2, 0.0, 0.0])
+    vx, vy, vz = 2500.0, -200.0, -400.0
+    speed = math.sqrt(vx ** 2 + vy ** 2 + vz ** 2)
+    alpha = math.atan2(400.0, 2500.0)          # wind from below: positive alpha
+    beta = math.asin(200.0 / speed)            # moving to the right: positive sideslip
+    msg = Odometry()
+    msg.header.stamp.sec, msg.header.stamp.nanosec = 1234, 5678
+    msg.header.frame_id, msg.child_frame_id = "odom", "base_link"
+    msg.pose.pose.position.z = 1500.0
+    msg.twist.twist.linear.x, msg.twist.twist.linear.y, msg.twist.twist.linear.z = vx, vy, vz
+    before = h.count("coefficients")
+    h.pub_odom.publish(msg)
+    wait_for(lambda: h.count("coefficients") > before and h.count("wrench") > before,
+             what="odometry outputs")
+    row, _ = direct(sphere_stl, (31500.0, speed, alpha, beta), "modified-newtonian",
+                    Reference(area_m2=0.5, length_m=1.0, moment_ref_m=(0.2, 0.0, 0.0)))
+    np.testing.assert_allclose(h.last("coefficients").data,
+                               [row[k] for k in messages.COEFFICIENT_KEYS], rtol=1e-9,
+                               atol=1e-12)
+    assert h.last("wrench").header.stamp.sec == 1234
+    assert h.last("wrench").header.stamp.nanosec == 5678
+    wait_for(lambda: h.count("body") > before)
+    body = h.last("body").vector
+    # A sphere's force is along the relative wind: CY/CX = tan(beta)/(cos(alpha)),
+    # CZ/CX = tan(alpha) in body FRD axes.
+    assert body.z / body.x == pytest.approx(math.tan(alpha), rel=0.02)
+    assert body.y / body.x == pytest.approx(math.tan(beta) / math.cos(alpha), rel=0.02)
+
+
+def test_method_changes_live_and_bad_values_keep_the_old_one(make_harness, sphere_stl):
+    """`method` switches at run time; invalid parameter values are rejected with a reason."""
+    h = make_harness(method="modified-newtonian")
+    ref = Reference(area_m2=0.5, length_m=1.0)
+    h.publish_and_wait(GOOD_STATE)
+    row, _ = direct(sphere_stl, GOOD_STATE, "modified-newtonian", ref)
+    assert h.last("coefficients").data[messages.COEFFICIENT_KEYS.index("CD")] == \
+        pytest.approx(row["CD"], rel=1e-12)
+
+    client = AsyncParameterClient(h.probe, "aero_node")
+    assert client.wait_for_services(timeout_sec=TIMEOUT_S)
+    future = client.set_parameters([Parameter("method", value="newtonian")])
+    wait_for(future.done, what="set_parameters")
+    assert future.result().results[0].successful
+    h.publish_and_wait(GOOD_STATE)
+    row, _ = direct(sphere_stl, GOOD_STATE, "newtonian", ref)
+    np.testing.assert_allclose(h.last("coefficients").data,
+                               [row[k] for k in messages.COEFFICIENT_KEYS], rtol=1e-12,
+                               atol=1e-12)
+
+    future = client.set_parameters([Parameter("method", value="no-such-method")])
+    wait_for(future.done, what="set_parameters")
+    result = future.result().results[0]
+    assert not result.successful and "method" in result.reason
+
+    bad = [("reference_area", 0.0), ("reference_area", -1.0), ("reference_area", math.nan),
+           ("reference_length", 0.0), ("gamma", 1.0), ("moment_reference", [0.0, 1.0]),
+           ("body_frame_id", ""), ("marker_period", 0.0), ("trajectory.kind", "constant-x"),
+           ("trajectory.points", 0), ("trajectory.alpha_deg", [0.0, 100.0]),
+           ("trajectory.output", "out.txt"), ("trajectory.to_altitude", 1e6),
+           ("origin_altitude", math.inf), ("reference_area", "big"),
+           ("mesh_path", "/elsewhere.stl"), ("mesh_units", "mm"),
+           ("mesh_rotation_deg", [0.0, 0.0, 90.0])]
+    before = {name: h.node.get_parameter(name).value for name, _ in bad}
+    for name, value in bad:
+        results = h.node.set_parameters([Parameter(name, value=value)])
+        assert not results[0].successful, (name, value)
+        assert results[0].reason, name
+        now = h.node.get_parameter(name).value
+        assert now == before[name] or (list(now) == list(before[name])), name
+    assert h.node.config.method == "newtonian" and h.node.config.reference_area == 0.5
+
+    good = h.node.set_parameters([Parameter("reference_area", value=0.25)])
+    assert good[0].successful and h.node.config.reference_area == 0.25
+    h.publish_and_wait(GOOD_STATE)
+    row2, _ = direct(sphere_stl, GOOD_STATE, "newtonian", Reference(area_m2=0.25))
+    assert h.last("coefficients").data[messages.COEFFICIENT_KEYS.index("CD")] == \
+        pytest.approx(row2["CD"], rel=1e-12)
+
+
+def test_run_trajectory_while_live(make_harness, sphere_stl, tmp_path, monkeypatch):
+    """The batch writes points x alpha x beta rows; live inputs are answered meanwhile."""
+    gate = threading.Event()
+    started = threading.Event()
+    real_run_batch = aero_node_module.run_batch
+
+    def gated_run_batch(*args, **kwargs):
+        started.set()
+        assert gate.wait(TIMEOUT_S), "test never opened the gate"
+        return real_run_batch(*args, **kwargs)
+    monkeypatch.setattr(aero_node_module, "run_batch", gated_run_batch)
+
+    output = tmp_path / "out" / "batch.csv"
+    h = make_harness(**{"trajectory__kind": "constant-mach", "trajectory__value": 8.0,
+                        "trajectory__from_altitude": 30000.0, "trajectory__to_altitude": 45000.0,
+                        "trajectory__points": 4, "trajectory__alpha_deg": [0.0, 5.0, 10.0],
+                        "trajectory__beta_deg": [0.0, 2.0], "trajectory__output": str(output),
+                        "method": "newtonian"})
+    client = h.probe.create_client(Trigger, "/aero_node/run_trajectory")
+    assert client.wait_for_service(timeout_sec=TIMEOUT_S)
+    first = client.call_async(Trigger.Request())
+    assert started.wait(TIMEOUT_S)
+    # The batch is running (blocked): live evaluation goes on, a second call is busy.
+    for _ in range(3):
+        h.publish_and_wait(GOOD_STATE)
+    second = client.call_async(Trigger.Request())
+    wait_for(second.done, what="busy answer")
+    assert not second.result().success and second.result().message == "busy"
+    assert h.node.batch_state["state"] == "running" and not first.done()
+    gate.set()
+    wait_for(first.done, what="batch answer")
+    reply = first.result()
+    assert reply.success, reply.message
+    assert str(output) in reply.message and "24 rows" in reply.message
+    table = pd.read_csv(output)
+    assert len(table) == 4 * 3 * 2
+    expected = generate_trajectory("constant-mach", 8.0, 30000.0, 45000.0, 4)
+    np.testing.assert_allclose(np.unique(table["altitude_m"]), expected["altitude_m"])
+    np.testing.assert_allclose(table["mach"], 8.0, rtol=1e-9)
+    assert sorted(set(np.round(table["alpha_deg"], 9))) == [0.0, 5.0, 10.0]
+    assert sorted(set(np.round(table["beta_deg"], 9))) == [0.0, 2.0]
+    # The live answer during the batch equals the core.
+    row, _ = direct(sphere_stl, GOOD_STATE, "newtonian", Reference(area_m2=0.5))
+    assert h.last("coefficients").data[0] == pytest.approx(row["mach"], rel=1e-12)
+    diag = h.diagnostics_after(evaluations=3)
+    batch = messages.diagnostic_values(diag, BATCH_STATUS)
+    wait_for(lambda: messages.diagnostic_values(
+        h.last("diagnostics"), BATCH_STATUS)["state"] == "succeeded", what="batch diagnostics")
+    batch = messages.diagnostic_values(h.last("diagnostics"), BATCH_STATUS)
+    assert batch["rows"] == "24" and batch["output"] == str(output)
+
+    # A batch that fails (Mach 0.5 is subsonic) answers success = False with the reason.
+    assert h.node.set_parameters([Parameter("trajectory.value", value=0.5)])[0].successful
+    failed = client.call_async(Trigger.Request())
+    wait_for(failed.done, what="failed batch answer")
+    assert not failed.result().success and "subsonic" in failed.result().message
+    h.publish_and_wait(GOOD_STATE)
+
+
+def test_bad_inputs_are_rejected_counted_and_survived(make_harness):
+    """NaN, inf, negative, wrong-length and out-of-range inputs: counted, next one answered."""
+    h = make_harness()
+    node = h.node
+    nan, inf = math.nan, math.inf
+    bad = [
+        ([30000.0, nan, 0.0, 0.0], "non-finite"),
+        ([inf, 2000.0, 0.0, 0.0], "non-finite"),
+        ([30000.0, -2000.0, 0.0, 0.0], "negative airspeed"),
+        ([30000.0, 2000.0, 0.0], "wrong length"),
+        ([30000.0, 2000.0, 0.0, 0.0, 1.0], "wrong length"),
+        ([], "wrong length"),
+        ([30000.0, 200.0, 0.0, 0.0], "subsonic"),
+        ([30000.0, 2000.0, 1.7, 0.0], "alpha out of range"),
+        ([30000.0, 2000.0, 0.0, -1.7], "beta out of range"),
+        ([-5000.0, 2000.0, 0.0, 0.0], "altitude out of range"),
+        ([200000.0, 2000.0, 0.0, 0.0], "altitude out of range"),
+    ]
+    for data, reason in bad:
+        before = node.rejections[reason]
+        h.pub_state.publish(Float64MultiArray(data=data))
+        wait_for(lambda: node.rejections[reason] > before, what=f"rejection {reason}")
+    odom = Odometry()
+    odom.twist.twist.linear.x = nan
+    before = node.rejections["non-finite"]
+    h.pub_odom.publish(odom)
+    wait_for(lambda: node.rejections["non-finite"] > before, what="odometry rejection")
+    assert h.count("coefficients") == 0 and h.count("wrench") == 0
+    h.publish_and_wait(GOOD_STATE)
+    diag = h.diagnostics_after(evaluations=1, rejections=len(bad) + 1)
+    values = messages.diagnostic_values(diag, EVALUATION_STATUS)
+    assert values["rejections: non-finite"] == "3"
+    assert values["rejections: wrong length"] == "3"
+    assert values["rejections: negative airspeed"] == "1"
+    assert values["rejections: subsonic"] == "1"
+    assert values["rejections: alpha out of range"] == "1"
+    assert values["rejections: beta out of range"] == "1"
+    assert values["rejections: altitude out of range"] == "2"
+    assert values["rejections: internal error"] == "0"
+
+
+def test_queued_inputs_are_all_answered_in_order(make_harness, sphere_stl):
+    """Inputs that queue up while the node is busy are evaluated together, each answered."""
+    h = make_harness(method="modified-newtonian")
+    states = [(30000.0 + 1000.0 * i, 2000.0 + 100.0 * i, 0.02 * i, 0.0) for i in range(4)]
+    bad = [30000.0, -1.0, 0.0, 0.0]
+    h.pause()
+    h.pub_state.publish(messages.flight_state_message(*states[0]))
+    h.pub_state.publish(messages.flight_state_message(*states[1]))
+    h.pub_state.publish(Float64MultiArray(data=bad))
+    h.pub_state.publish(messages.flight_state_message(*states[2]))
+    h.pub_state.publish(messages.flight_state_message(*states[3]))
+    time.sleep(0.2)                    # let the middleware deliver into the input queue (5)
+    h.resume()
+    wait_for(lambda: h.count("coefficients") >= 4 and h.count("temperature") >= 4,
+             what="four answers")
+    wait_for(lambda: h.node.rejections["negative airspeed"] == 1, what="one rejection")
+    ref = Reference(area_m2=0.5, length_m=1.0)
+    with h.lock:
+        got = [list(m.data) for m in h.received["coefficients"]]
+    expected = [[direct(sphere_stl, state, "modified-newtonian", ref)[0][k]
+                 for k in messages.COEFFICIENT_KEYS] for state in states]
+    np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-12)
+    assert h.node.evaluations == 4 and h.node.largest_batch == 5
+
+
+def test_evaluation_failure_is_counted_not_raised(make_harness, monkeypatch):
+    """An exception inside the core is counted ("internal error") and the node goes on."""
+    h = make_harness()
+    real = aero_node_module.evaluate
+    calls = {"n": 0}
+
+    def flaky(*args, **kwargs):
+        calls["n"] += 1
+        if calls["n"] == 1:
+            raise RuntimeError("boom")
+        return real(*args, **kwargs)
+    monkeypatch.setattr(aero_node_module, "evaluate", flaky)
+    h.pub_state.publish(messages.flight_state_message(*GOOD_STATE))
+    wait_for(lambda: h.node.rejections["internal error"] == 1, what="internal error")
+    h.publish_and_wait(GOOD_STATE)
+    assert h.node.evaluations == 1
+
+
+def test_unusable_mesh_or_parameter_ends_start_up(ros_context, tmp_path, sphere_stl):
+    """A missing or empty mesh raises MeshError; a bad parameter value raises at start-up."""
+    with pytest.raises(MeshError):
+        AeroNode(context=ros_context, parameter_overrides=[
+            Parameter("mesh_path", value=str(tmp_path / "missing.stl"))])
+    empty = tmp_path / "empty.stl"
+    empty.write_text("solid empty\nendsolid empty\n")
+    with pytest.raises(MeshError):
+        AeroNode(context=ros_context, parameter_overrides=[
+            Parameter("mesh_path", value=str(empty))])
+    with pytest.raises(InvalidParameterValueException):
+        AeroNode(context=ros_context, parameter_overrides=[
+            Parameter("mesh_path", value=sphere_stl), Parameter("reference_area", value=-1.0)])

@@ -1,0 +1,269 @@
+"""Tests of hipex_ros.ros.messages and hipex_ros.ros.parameters (no ROS graph needed)."""
+
+import math
+
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import Point
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from nav_msgs.msg import Odometry
+import numpy as np
+import pytest
+from rclpy.serialization import deserialize_message, serialize_message
+from std_msgs.msg import ColorRGBA, Float64MultiArray
+from visualization_msgs.msg import Marker, MarkerArray
+
+from hipex_ros.errors import FlightConditionError
+from hipex_ros.frames import body_velocity_direction, frd_to_flu
+from hipex_ros.ros import messages
+from hipex_ros.ros.parameters import (
+    make_set_parameters_callback, NodeConfig, PARAMETER_SPECS, SPECS_BY_NAME, validate_parameter)
+
+ANGLE = st.floats(min_value=-1.5, max_value=1.5)
+
+
+def _frd_velocity(speed, alpha, beta):
+    """Body FRD velocity V (cos a cos b, sin b, sin a cos b) of DESIGN.md section 1."""
+    return speed * np.array([math.cos(alpha) * math.cos(beta), math.sin(beta),
+                             math.sin(alpha) * math.cos(beta)])
+
+
+@settings(max_examples=200, deadline=None)
+@given(speed=st.floats(min_value=1.0, max_value=1e4), alpha=ANGLE, beta=ANGLE)
+def test_air_data_inverts_the_design_velocity(speed, alpha, beta):
+    """FLU twist built from the DESIGN.md definition gives back V, alpha and beta."""
+    frd = _frd_velocity(speed, alpha, beta)
+    flu = (frd[0], -frd[1], -frd[2])            # REP-103: FLU = (x, -y, -z) of FRD
+    v, a, b = messages.air_data_from_flu_velocity(*flu)
+    assert v == pytest.approx(speed, rel=1e-12)
+    assert a == pytest.approx(alpha, abs=1e-9)
+    assert b == pytest.approx(beta, abs=1e-9)
+
+
+@settings(max_examples=50, deadline=None)
+@given(alpha=ANGLE, beta=ANGLE)
+def test_air_data_agrees_with_core_frames(alpha, beta):
+    """The core's body velocity direction, put in FLU by the core, gives back alpha and beta."""
+    direction = np.asarray(body_velocity_direction(alpha, beta), dtype=float).reshape(-1)
+    flu = np.asarray(frd_to_flu(3000.0 * direction), dtype=float).reshape(-1)
+    v, a, b = messages.air_data_from_flu_velocity(*flu)
+    assert v == pytest.approx(3000.0)
+    assert a == pytest.approx(alpha, abs=1e-9)
+    assert b == pytest.approx(beta, abs=1e-9)
+
+
+def test_air_data_hand_cases():
+    """Hand cases of REP-103: climbing flow from below is positive alpha, from the left beta."""
+    assert messages.air_data_from_flu_velocity(2000.0, 0.0, 0.0) == (2000.0, 0.0, 0.0)
+    # Vehicle moving forward and down in body axes (FLU z < 0): wind from below, alpha > 0.
+    v, a, b = messages.air_data_from_flu_velocity(1000.0, 0.0, -1000.0)
+    assert (v, a, b) == pytest.approx((math.sqrt(2.0) * 1000.0, math.pi / 4, 0.0))
+    # Moving to the right (FLU y < 0): wind from the right, beta > 0.
+    v, a, b = messages.air_data_from_flu_velocity(1000.0, -1000.0, 0.0)
+    assert (a, b) == pytest.approx((0.0, math.pi / 4))
+    assert messages.air_data_from_flu_velocity(0.0, 0.0, 0.0) == (0.0, 0.0, 0.0)
+    v, a, b = messages.air_data_from_flu_velocity(float("nan"), 0.0, 0.0)
+    assert math.isnan(v) and math.isnan(a) and math.isnan(b)
+
+
+def test_flight_state_from_odometry():
+    """Altitude is origin + pose z; the twist gives airspeed, alpha and beta."""
+    msg = Odometry()
+    msg.pose.pose.position.z = 1500.0
+    msg.twist.twist.linear.x = 3000.0
+    msg.twist.twist.linear.y = 0.0
+    msg.twist.twist.linear.z = -3000.0 * math.tan(0.1)
+    h, v, a, b = messages.flight_state_from_odometry(msg, origin_altitude_m=30000.0)
+    assert h == 31500.0
+    assert v == pytest.approx(3000.0 / math.cos(0.1))
+    assert a == pytest.approx(0.1)
+    assert b == 0.0
+
+
+def test_flight_state_array_round_trip_and_wrong_length():
+    """A labelled flight state reads back; 3 or 5 values raise 'wrong length'."""
+    msg = messages.flight_state_message(30000.0, 2000.0, 0.1, -0.05)
+    assert messages.array_labels(msg) == messages.FLIGHT_STATE_KEYS
+    assert msg.layout.dim[0].label == "altitude_m,airspeed_mps,alpha_rad,beta_rad"
+    assert messages.flight_state_from_array(msg) == (30000.0, 2000.0, 0.1, -0.05)
+    for data in ([1.0, 2.0, 3.0], [1.0, 2.0, 3.0, 4.0, 5.0], []):
+        with pytest.raises(FlightConditionError, match="wrong length"):
+            messages.flight_state_from_array(Float64MultiArray(data=data))
+
+
+def test_coefficients_message_layout():
+    """aero/coefficients carries the 15 fields of DESIGN.md section 3, labelled, in order."""
+    row = {key: float(i) for i, key in enumerate(messages.COEFFICIENT_KEYS)}
+    msg = messages.coefficients_message(row)
+    assert messages.COEFFICIENT_LABEL == (
+        "mach,dynamic_pressure_pa,reynolds,CX,CY,CZ,CD,CYw,CL,Cl,Cm,Cn,max_cp,"
+        "max_temperature_k,stagnation_temperature_k")
+    assert messages.array_labels(msg) == messages.COEFFICIENT_KEYS
+    assert msg.layout.dim[0].size == 15 and msg.layout.dim[0].stride == 15
+    assert list(msg.data) == [float(i) for i in range(15)]
+    with pytest.raises(ValueError):
+        messages.labelled_array(("a", "b"), (1.0,))
+
+
+def test_stamped_messages():
+    """Frames, stamps and FRD -> FLU conversion of the stamped outputs."""
+    stamp = Time(sec=12, nanosec=345)
+    row = {"CX": -1.0, "CY": 0.25, "CZ": -0.5, "CD": 1.1, "CYw": 0.2, "CL": 0.3,
+           "Cl": 0.01, "Cm": -0.02, "Cn": 0.03}
+    body = messages.body_coefficients_message(stamp, "base_link_frd", row)
+    assert body.header.frame_id == "base_link_frd" and body.header.stamp == stamp
+    assert (body.vector.x, body.vector.y, body.vector.z) == (-1.0, 0.25, -0.5)
+    wind = messages.wind_coefficients_message(stamp, row)
+    assert wind.header.frame_id == "wind"
+    assert (wind.vector.x, wind.vector.y, wind.vector.z) == (1.1, 0.2, 0.3)
+    moment = messages.moment_coefficients_message(stamp, "base_link_frd", row)
+    assert (moment.vector.x, moment.vector.y, moment.vector.z) == (0.01, -0.02, 0.03)
+
+    wrench = messages.wrench_message(stamp, "base_link", (1.0, 2.0, 3.0), (4.0, 5.0, 6.0))
+    assert wrench.header.frame_id == "base_link" and wrench.header.stamp == stamp
+    f, m = wrench.wrench.force, wrench.wrench.torque
+    assert (f.x, f.y, f.z) == (1.0, -2.0, -3.0)
+    assert (m.x, m.y, m.z) == (4.0, -5.0, -6.0)
+    core = np.asarray(frd_to_flu(np.array([1.0, 2.0, 3.0])), dtype=float).reshape(-1)
+    assert core.tolist() == [f.x, f.y, f.z]
+
+    temp = messages.temperature_message(stamp, "base_link", 300.0)
+    assert temp.temperature == pytest.approx(26.85)       # 0 degC = 273.15 K
+    assert temp.header.stamp == stamp
+
+
+def test_cp_colors_and_surface_marker():
+    """One TRIANGLE_LIST, 3 FLU corners and 3 equal colours per face, hot faces red."""
+    vertices = np.array([[0.0, 0.0, 0.0], [1.0, 2.0, 3.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+    faces = np.array([[0, 1, 2], [0, 2, 3]])
+    builder = messages.SurfaceMarkerBuilder(vertices, faces, "base_link")
+    out = builder.build(Time(sec=17, nanosec=123456789), np.array([0.0, 2.0]))
+    assert len(out.markers) == 1
+    marker = out.markers[0]
+    assert marker.type == Marker.TRIANGLE_LIST and marker.header.frame_id == "base_link"
+    assert (marker.header.stamp.sec, marker.header.stamp.nanosec) == (17, 123456789)
+    assert marker.ns == "hipex_cp" and marker.action == Marker.ADD
+    assert marker.pose.orientation.w == 1.0 and marker.scale.x == 1.0
+    assert len(marker.points) == 6 and len(marker.colors) == 6
+    corners = [(p.x, p.y, p.z) for p in marker.points]
+    assert corners == [(0.0, 0.0, 0.0), (1.0, -2.0, -3.0), (0.0, -1.0, 0.0),
+                       (0.0, 0.0, 0.0), (0.0, -1.0, 0.0), (0.0, 0.0, -1.0)]
+    cold, hot = marker.colors[0], marker.colors[3]
+    assert marker.colors[0] == marker.colors[1] == marker.colors[2]
+    assert hot.r > hot.b and cold.b > cold.r
+    expected = messages.cp_colors(np.array([0.0, 2.0]))
+    np.testing.assert_allclose([hot.r, hot.g, hot.b, hot.a], expected[1], rtol=1e-6)
+    np.testing.assert_allclose([cold.r, cold.g, cold.b, cold.a], expected[0], rtol=1e-6)
+    # The stamp and colours are rewritten per call, the rest stays.
+    again = builder.build(Time(sec=3, nanosec=4), np.array([2.0, 0.0])).markers[0]
+    assert (again.header.stamp.sec, again.header.stamp.nanosec) == (3, 4)
+    assert again.colors[0] == hot and again.colors[3] == cold
+    assert [(p.x, p.y, p.z) for p in again.points] == corners
+    rgba = messages.cp_colors(np.array([np.nan, -1.0, 0.0, 0.5, 1.0]))
+    assert rgba.shape == (5, 4) and np.all((rgba >= 0.0) & (rgba <= 1.0))
+    assert np.all(messages.cp_colors(np.zeros(3))[:, 3] == 1.0)
+
+
+@pytest.mark.parametrize("faces", [1, 7, 320])
+def test_surface_marker_bytes_equal_rclpy_serialization(faces):
+    """The numpy-assembled CDR decodes to the MarkerArray built the ordinary way."""
+    rng = np.random.default_rng(faces)
+    vertices = rng.normal(size=(faces + 2, 3))
+    tri = np.stack([np.arange(faces), np.arange(faces) + 1, np.arange(faces) + 2], axis=1)
+    cp = rng.uniform(0.0, 2.0, size=faces)
+    builder = messages.SurfaceMarkerBuilder(vertices, tri, "vehicle", namespace="ns")
+    stamp = Time(sec=1700000000, nanosec=42)
+    corners = vertices[tri.reshape(-1)] * np.array([1.0, -1.0, -1.0])
+    colours = np.repeat(messages.cp_colors(cp), 3, axis=0).astype(np.float32)
+    points = [Point(x=x, y=y, z=z) for x, y, z in corners.tolist()]
+    rgba = [ColorRGBA(r=r, g=g, b=b, a=a) for r, g, b, a in colours.tolist()]
+    expected = messages._surface_marker(stamp, "vehicle", "ns", points, rgba)
+    # Padding bytes are not defined by CDR: compare the messages the bytes decode to.
+    got = deserialize_message(builder.build_bytes(stamp, cp), MarkerArray)
+    assert got == deserialize_message(serialize_message(expected), MarkerArray)
+    assert got.markers[0].points == points and got.markers[0].colors == rgba
+
+
+def test_diagnostics_helpers():
+    """Statuses round-trip through diagnostic_values."""
+    status = messages.diagnostic_status("x", "warn", "msg", {"a": 1, "b": 0.5, "c": "t"})
+    msg = messages.diagnostic_array(Time(sec=3), [status])
+    assert messages.diagnostic_values(msg, "x") == {"a": "1", "b": "0.5", "c": "t"}
+    assert msg.status[0].level == status.WARN
+    with pytest.raises(KeyError):
+        messages.diagnostic_values(msg, "y")
+
+
+def test_every_parameter_has_a_descriptor_and_valid_default():
+    """Each parameter has a description, and its default passes its own validation."""
+    names = {spec.name for spec in PARAMETER_SPECS}
+    assert names == {
+        "mesh_path", "mesh_units", "mesh_rotation_deg", "reference_area", "reference_length",
+        "moment_reference", "method", "gamma", "body_frame_id", "origin_altitude",
+        "publish_markers", "marker_period", "trajectory.kind", "trajectory.value",
+        "trajectory.from_altitude", "trajectory.to_altitude", "trajectory.points",
+        "trajectory.alpha_deg", "trajectory.beta_deg", "trajectory.output"}
+    for spec in PARAMETER_SPECS:
+        desc = spec.descriptor()
+        assert desc.description
+        assert validate_parameter(spec.name, spec.default) == "", spec.name
+        assert desc.read_only == (spec.name in ("mesh_path", "mesh_units", "mesh_rotation_deg"))
+    assert SPECS_BY_NAME["reference_area"].descriptor().floating_point_range
+    assert SPECS_BY_NAME["trajectory.points"].descriptor().integer_range
+
+
+@pytest.mark.parametrize("name, value", [
+    ("reference_area", 0.0), ("reference_area", -1.0), ("reference_area", float("nan")),
+    ("reference_length", 0.0), ("gamma", 1.0), ("gamma", float("inf")),
+    ("method", "no-such-method"), ("mesh_units", "furlong"), ("mesh_rotation_deg", [0.0, 1.0]),
+    ("moment_reference", [0.0, float("nan"), 0.0]), ("body_frame_id", ""),
+    ("body_frame_id", "/base_link"), ("body_frame_id", "base link"), ("marker_period", 0.0),
+    ("origin_altitude", float("nan")), ("trajectory.kind", "constant-x"),
+    ("trajectory.value", -5.0), ("trajectory.from_altitude", -1.0),
+    ("trajectory.to_altitude", 1e6), ("trajectory.points", 0), ("trajectory.points", True),
+    ("trajectory.alpha_deg", []), ("trajectory.alpha_deg", [0.0, 95.0]),
+    ("trajectory.beta_deg", [float("nan")]), ("trajectory.output", "table.txt"),
+    ("trajectory.output", ""), ("publish_markers", "yes"), ("no_such_parameter", 1.0),
+])
+def test_invalid_values_have_a_reason(name, value):
+    """Every invalid value gets a non-empty reason naming the parameter."""
+    reason = validate_parameter(name, value)
+    assert reason and name in reason
+
+
+def test_callback_and_config_update():
+    """The on-set callback rejects with the reason; NodeConfig.updated applies good values."""
+    class Param:
+        def __init__(self, name, value):
+            self.name, self.value = name, value
+
+    callback = make_set_parameters_callback()
+    ok = callback([Param("method", "newtonian"), Param("gamma", 1.3)])
+    assert ok.successful
+    bad = callback([Param("gamma", 1.3), Param("reference_area", -2.0)])
+    assert not bad.successful and "reference_area" in bad.reason
+    config = NodeConfig.from_values({spec.name: spec.default for spec in PARAMETER_SPECS})
+    new = config.updated([Param("method", "newtonian"), Param("trajectory.alpha_deg", [1, 2])])
+    assert new.method == "newtonian" and new.trajectory_alpha_deg == (1.0, 2.0)
+    assert config.method != "newtonian"
+
+
+def test_config_file_sets_every_parameter_to_a_valid_value():
+    """config/aero_node.yaml lists every parameter of DESIGN.md section 3, each valid."""
+    import pathlib
+
+    import yaml
+    path = pathlib.Path(__file__).resolve().parents[1] / "config" / "aero_node.yaml"
+    params = yaml.safe_load(path.read_text())["/**"]["ros__parameters"]
+    flat = {}
+    for key, value in params.items():
+        if isinstance(value, dict):
+            flat.update({f"{key}.{sub}": v for sub, v in value.items()})
+        else:
+            flat[key] = value
+    assert set(flat) == set(SPECS_BY_NAME)
+    for name, value in flat.items():
+        assert validate_parameter(name, value) == "", name
+        assert type(value) is type(SPECS_BY_NAME[name].default), name
+    assert flat["mesh_path"] == "" and flat["reference_area"] == 0.5
+    assert flat["reference_length"] == 1.0
