@@ -1,6 +1,9 @@
 """Shared fixtures: reference tables (test/data, sources in test/data/README.md) and meshes."""
 
+import os
 import pathlib
+import random
+import time
 
 import numpy as np
 import pandas as pd
@@ -42,3 +45,26 @@ def fine_sphere():
 def thin_plate():
     """A 1 m x 1 m plate, 1e-4 m thick, in the body x-y plane: its lower face is the z+ face."""
     return to_mesh(trimesh.creation.box(extents=(1.0, 1.0, 1e-4)))
+
+
+def use_private_domain(monkeypatch, discovery="LOCALHOST"):
+    """Give this test its own ROS_DOMAIN_ID and discovery range (parallel runs stay apart)."""
+    domain = random.Random(f"{os.getpid()}-{time.time_ns()}").randrange(120, 230)
+    monkeypatch.setenv("ROS_DOMAIN_ID", str(domain))
+    monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", discovery)
+    monkeypatch.delenv("ROS_STATIC_PEERS", raising=False)
+    return domain
+
+
+@pytest.fixture
+def private_domain(monkeypatch):
+    """This test's own ROS_DOMAIN_ID with localhost discovery; the domain id."""
+    return use_private_domain(monkeypatch)
+
+
+@pytest.fixture(scope="session")
+def sphere_stl(tmp_path_factory):
+    """Icosphere (320 faces, radius 0.5 m) written as STL: the small mesh of the ROS tests."""
+    path = tmp_path_factory.mktemp("mesh") / "sphere.stl"
+    trimesh.creation.icosphere(subdivisions=2, radius=0.5).export(path)
+    return str(path)

@@ -8,11 +8,10 @@ analytic results (Newtonian sphere).
 """
 
 import math
-import os
-import random
 import threading
 import time
 
+from conftest import use_private_domain
 from hipex_ros.errors import MeshError
 from hipex_ros.freestream import flight_conditions
 from hipex_ros.geometry import load_mesh
@@ -39,7 +38,6 @@ from sensor_msgs.msg import Temperature
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
-import trimesh
 
 TIMEOUT_S = 10.0
 RADIUS_M = 0.5
@@ -65,20 +63,10 @@ def wait_for(predicate, timeout=TIMEOUT_S, what="condition"):
     raise AssertionError(f"timed out waiting for {what}")
 
 
-@pytest.fixture(scope="module")
-def sphere_stl(tmp_path_factory):
-    """Icosphere (320 faces, radius 0.5 m) written as STL."""
-    path = tmp_path_factory.mktemp("mesh") / "sphere.stl"
-    trimesh.creation.icosphere(subdivisions=2, radius=RADIUS_M).export(path)
-    return str(path)
-
-
 @pytest.fixture
 def ros_context(monkeypatch):
     """Private rclpy context on its own domain, discovery off (in-process only)."""
-    domain = random.Random(f"{os.getpid()}-{time.time_ns()}").randrange(120, 230)
-    monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "OFF")
-    monkeypatch.setenv("ROS_DOMAIN_ID", str(domain))
+    domain = use_private_domain(monkeypatch, discovery="OFF")
     ctx = Context()
     rclpy.init(context=ctx, domain_id=domain)
     yield ctx

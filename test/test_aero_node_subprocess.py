@@ -7,13 +7,13 @@ and the child is killed at the end whatever happens.
 """
 
 import os
-import random
 import shutil
 import signal
 import subprocess
 import sys
 import time
 
+from conftest import use_private_domain
 from hipex_ros.freestream import flight_conditions
 from hipex_ros.geometry import load_mesh
 from hipex_ros.integration import evaluate, Reference
@@ -44,10 +44,7 @@ def node_command():
 @pytest.fixture
 def dds_env(monkeypatch):
     """Own domain id, localhost discovery; returns the environment for the child."""
-    domain = random.Random(f"{os.getpid()}-{time.time_ns()}").randrange(120, 230)
-    monkeypatch.setenv("ROS_DOMAIN_ID", str(domain))
-    monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    monkeypatch.delenv("ROS_STATIC_PEERS", raising=False)
+    domain = use_private_domain(monkeypatch)
     env = dict(os.environ)
     env["PYTHONUNBUFFERED"] = "1"
     env["RCUTILS_COLORIZED_OUTPUT"] = "0"

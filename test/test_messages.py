@@ -4,8 +4,6 @@ import math
 
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point
-from hypothesis import given, settings
-from hypothesis import strategies as st
 from nav_msgs.msg import Odometry
 import numpy as np
 import pytest
@@ -14,55 +12,23 @@ from std_msgs.msg import ColorRGBA, Float64MultiArray
 from visualization_msgs.msg import Marker, MarkerArray
 
 from hipex_ros.errors import FlightConditionError
-from hipex_ros.frames import body_velocity_direction, frd_to_flu
+from hipex_ros.frames import air_data_from_flu_velocity, frd_to_flu
 from hipex_ros.ros import messages
 from hipex_ros.ros.parameters import (
     make_set_parameters_callback, NodeConfig, PARAMETER_SPECS, SPECS_BY_NAME, validate_parameter)
 
-ANGLE = st.floats(min_value=-1.5, max_value=1.5)
-
-
-def _frd_velocity(speed, alpha, beta):
-    """Body FRD velocity V (cos a cos b, sin b, sin a cos b) of DESIGN.md section 1."""
-    return speed * np.array([math.cos(alpha) * math.cos(beta), math.sin(beta),
-                             math.sin(alpha) * math.cos(beta)])
-
-
-@settings(max_examples=200, deadline=None)
-@given(speed=st.floats(min_value=1.0, max_value=1e4), alpha=ANGLE, beta=ANGLE)
-def test_air_data_inverts_the_design_velocity(speed, alpha, beta):
-    """FLU twist built from the DESIGN.md definition gives back V, alpha and beta."""
-    frd = _frd_velocity(speed, alpha, beta)
-    flu = (frd[0], -frd[1], -frd[2])            # REP-103: FLU = (x, -y, -z) of FRD
-    v, a, b = messages.air_data_from_flu_velocity(*flu)
-    assert v == pytest.approx(speed, rel=1e-12)
-    assert a == pytest.approx(alpha, abs=1e-9)
-    assert b == pytest.approx(beta, abs=1e-9)
-
-
-@settings(max_examples=50, deadline=None)
-@given(alpha=ANGLE, beta=ANGLE)
-def test_air_data_agrees_with_core_frames(alpha, beta):
-    """The core's body velocity direction, put in FLU by the core, gives back alpha and beta."""
-    direction = np.asarray(body_velocity_direction(alpha, beta), dtype=float).reshape(-1)
-    flu = np.asarray(frd_to_flu(3000.0 * direction), dtype=float).reshape(-1)
-    v, a, b = messages.air_data_from_flu_velocity(*flu)
-    assert v == pytest.approx(3000.0)
-    assert a == pytest.approx(alpha, abs=1e-9)
-    assert b == pytest.approx(beta, abs=1e-9)
-
 
 def test_air_data_hand_cases():
     """Hand cases of REP-103: climbing flow from below is positive alpha, from the left beta."""
-    assert messages.air_data_from_flu_velocity(2000.0, 0.0, 0.0) == (2000.0, 0.0, 0.0)
+    assert tuple(air_data_from_flu_velocity([2000.0, 0.0, 0.0])) == (2000.0, 0.0, 0.0)
     # Vehicle moving forward and down in body axes (FLU z < 0): wind from below, alpha > 0.
-    v, a, b = messages.air_data_from_flu_velocity(1000.0, 0.0, -1000.0)
+    v, a, b = air_data_from_flu_velocity([1000.0, 0.0, -1000.0])
     assert (v, a, b) == pytest.approx((math.sqrt(2.0) * 1000.0, math.pi / 4, 0.0))
     # Moving to the right (FLU y < 0): wind from the right, beta > 0.
-    v, a, b = messages.air_data_from_flu_velocity(1000.0, -1000.0, 0.0)
+    v, a, b = air_data_from_flu_velocity([1000.0, -1000.0, 0.0])
     assert (a, b) == pytest.approx((0.0, math.pi / 4))
-    assert messages.air_data_from_flu_velocity(0.0, 0.0, 0.0) == (0.0, 0.0, 0.0)
-    v, a, b = messages.air_data_from_flu_velocity(float("nan"), 0.0, 0.0)
+    assert tuple(air_data_from_flu_velocity([0.0, 0.0, 0.0])) == (0.0, 0.0, 0.0)
+    v, a, b = air_data_from_flu_velocity([float("nan"), 0.0, 0.0])
     assert math.isnan(v) and math.isnan(a) and math.isnan(b)
 
 

@@ -9,7 +9,6 @@ a stop timer bounds each replay.
 
 import math
 import os
-import random
 import signal
 import subprocess
 import sys
@@ -32,7 +31,6 @@ from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import get_typestore, Stores
-import trimesh
 
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from rosgraph_msgs.msg import Clock
@@ -77,24 +75,6 @@ def bounded_replay(*args, limit_s=TIMEOUT_S, **kwargs):
         return replay_bag(*args, stop_event=stop, **kwargs)
     finally:
         timer.cancel()
-
-
-@pytest.fixture(scope="module")
-def sphere_stl(tmp_path_factory):
-    """Icosphere (320 faces, radius 0.5 m) as STL."""
-    path = tmp_path_factory.mktemp("mesh") / "sphere.stl"
-    trimesh.creation.icosphere(subdivisions=2, radius=RADIUS_M).export(path)
-    return str(path)
-
-
-@pytest.fixture
-def private_domain(monkeypatch):
-    """Own ROS_DOMAIN_ID, localhost discovery; returns the domain id."""
-    domain = random.Random(f"{os.getpid()}-{time.time_ns()}").randrange(120, 230)
-    monkeypatch.setenv("ROS_DOMAIN_ID", str(domain))
-    monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    monkeypatch.delenv("ROS_STATIC_PEERS", raising=False)
-    return domain
 
 
 @pytest.fixture

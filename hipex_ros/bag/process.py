@@ -339,11 +339,9 @@ def odometry_flight_states(position, velocity, origin_altitude_m=0.0):
     Return (n, 4) flight states (altitude, airspeed, alpha, beta) from odometry arrays.
 
     Altitude = origin_altitude_m + pose z; air data from the body (REP-103 FLU) velocity by
-    hipex_ros.frames.air_data_from_flu_velocity (still air). At zero speed beta is 0, as the
-    node has it (the state is then rejected as subsonic).
+    hipex_ros.frames.air_data_from_flu_velocity (still air), as the node has it.
     """
     speed, alpha, beta = air_data_from_flu_velocity(velocity)
-    beta = np.where(speed == 0.0, 0.0, beta)
     altitude = float(origin_altitude_m) + position[:, 2]
     return np.column_stack([altitude, speed, alpha, beta])
 

@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 
-from hipex_ros.errors import HipexError
+from hipex_ros.errors import HipexError, TableError
 from hipex_ros.geometry import load_mesh, UNITS
 from hipex_ros.integration import Reference
 from hipex_ros.methods import METHODS
@@ -44,6 +44,29 @@ def add_reference_arguments(parser):
                         metavar=("X", "Y", "Z"), help="moment reference point, body frame, m")
     parser.add_argument("--gamma", type=float, default=1.4,
                         help="ratio of specific heats (default 1.4)")
+
+
+def add_angle_list_arguments(parser, alpha_required=False):
+    """--alpha-deg A ... and --beta-deg B ... (lists, degrees; default 0)."""
+    parser.add_argument("--alpha-deg", type=float, nargs="+", metavar="A",
+                        required=alpha_required, default=None if alpha_required else [0.0],
+                        help="angles of attack, deg" + ("" if alpha_required else
+                                                         " (default 0)"))
+    parser.add_argument("--beta-deg", type=float, nargs="+", default=[0.0], metavar="B",
+                        help="sideslip angles, deg (default 0)")
+
+
+def add_table_output_arguments(parser, plot_help):
+    """-o/--output (a .xlsx, .csv or .parquet table) and --plot FILE.png."""
+    parser.add_argument("-o", "--output", required=True, metavar="FILE",
+                        help="results table: .xlsx, .csv or .parquet")
+    parser.add_argument("--plot", metavar="FILE.png", help=plot_help)
+
+
+def check_plot_path(path):
+    """Raise TableError unless `path` (when given) names a PNG file."""
+    if path and not path.lower().endswith(".png"):
+        raise TableError(f"{path}: plots are written as PNG (use a .png suffix)")
 
 
 def load_mesh_from_args(args):

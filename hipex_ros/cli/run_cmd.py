@@ -3,23 +3,19 @@
 import time
 
 from hipex_ros.cli.common import (
+    add_angle_list_arguments,
     add_json_argument,
     add_mesh_arguments,
     add_method_argument,
     add_reference_arguments,
+    add_table_output_arguments,
+    check_plot_path,
     load_mesh_from_args,
     print_json,
     reference_from_args,
 )
-from hipex_ros.errors import TableError
 from hipex_ros.output.tables import table_format, write_table
 from hipex_ros.trajectory.batch import load_trajectory, run_batch
-
-
-def check_plot_path(path):
-    """Raise TableError unless `path` (when given) names a PNG file."""
-    if path and not path.lower().endswith(".png"):
-        raise TableError(f"{path}: plots are written as PNG (use a .png suffix)")
 
 
 def register(subparsers):
@@ -33,15 +29,10 @@ def register(subparsers):
                         help="trajectory table (.xlsx, .csv or .parquet), e.g. from "
                         "`hipex trajectory`")
     add_method_argument(parser)
-    parser.add_argument("--alpha-deg", type=float, nargs="+", default=[0.0], metavar="A",
-                        help="angles of attack, deg (default 0)")
-    parser.add_argument("--beta-deg", type=float, nargs="+", default=[0.0], metavar="B",
-                        help="sideslip angles, deg (default 0)")
+    add_angle_list_arguments(parser)
     add_reference_arguments(parser)
-    parser.add_argument("-o", "--output", required=True, metavar="FILE",
-                        help="results table: .xlsx, .csv or .parquet")
-    parser.add_argument("--plot", metavar="FILE.png",
-                        help="draw coefficients against altitude and against alpha as PNG")
+    add_table_output_arguments(
+        parser, "draw coefficients against altitude and against alpha as PNG")
     parser.add_argument("--no-progress", action="store_true",
                         help="never show a progress bar")
     add_json_argument(parser)

@@ -1,15 +1,17 @@
 """`hipex sweep`: a Mach x alpha x beta aerodynamic table at fixed altitude or dynamic pressure."""
 
 from hipex_ros.cli.common import (
+    add_angle_list_arguments,
     add_json_argument,
     add_mesh_arguments,
     add_method_argument,
     add_reference_arguments,
+    add_table_output_arguments,
+    check_plot_path,
     load_mesh_from_args,
     print_json,
     reference_from_args,
 )
-from hipex_ros.cli.run_cmd import check_plot_path
 from hipex_ros.output.tables import table_format, write_table
 from hipex_ros.trajectory.batch import run_sweep
 
@@ -24,20 +26,14 @@ def register(subparsers):
     add_mesh_arguments(parser)
     parser.add_argument("--mach", type=float, nargs="+", required=True, metavar="M",
                         help="Mach numbers")
-    parser.add_argument("--alpha-deg", type=float, nargs="+", required=True, metavar="A",
-                        help="angles of attack, deg")
-    parser.add_argument("--beta-deg", type=float, nargs="+", default=[0.0], metavar="B",
-                        help="sideslip angles, deg (default 0)")
+    add_angle_list_arguments(parser, alpha_required=True)
     where = parser.add_mutually_exclusive_group(required=True)
     where.add_argument("--altitude-m", type=float, help="geometric altitude of every point, m")
     where.add_argument("--dynamic-pressure-pa", type=float,
                        help="dynamic pressure of every point, Pa (altitude found per Mach)")
     add_method_argument(parser)
     add_reference_arguments(parser)
-    parser.add_argument("-o", "--output", required=True, metavar="FILE",
-                        help="results table: .xlsx, .csv or .parquet")
-    parser.add_argument("--plot", metavar="FILE.png",
-                        help="draw coefficients against alpha per Mach as PNG")
+    add_table_output_arguments(parser, "draw coefficients against alpha per Mach as PNG")
     add_json_argument(parser)
     parser.set_defaults(func=run)
 

@@ -1,6 +1,6 @@
 """`hipex trajectory`: tabulate a constant-q, constant-Reynolds or constant-Mach trajectory."""
 
-from hipex_ros.cli.common import add_json_argument, print_json
+from hipex_ros.cli.common import add_json_argument, check_plot_path, print_json
 from hipex_ros.output.tables import table_format, write_table
 from hipex_ros.trajectory.generate import generate_trajectory, KINDS
 
@@ -31,9 +31,7 @@ def register(subparsers):
 def run(args):
     """Generate, write (and plot) the trajectory."""
     table_format(args.output)
-    if args.plot and not args.plot.lower().endswith(".png"):
-        from hipex_ros.errors import TableError
-        raise TableError(f"{args.plot}: plots are written as PNG (use a .png suffix)")
+    check_plot_path(args.plot)
     frame = generate_trajectory(args.kind, args.value, args.from_m, args.to_m, args.points,
                                 length_m=args.lref_m)
     path = write_table(frame, args.output)

@@ -61,10 +61,16 @@ def air_data_from_flu_velocity(velocity_flu):
     Airspeed, alpha, beta from a body velocity in REP-103 FLU axes (DESIGN.md section 3).
 
     alpha = atan2(-v_z, v_x), beta = asin(-v_y / V) (Zipfel eq. 3.18 after FLU -> FRD).
-    `velocity_flu` is (..., 3); returns three arrays of shape (...); beta is NaN where V = 0.
+    `velocity_flu` is (..., 3); returns three arrays of shape (...). Still air: the body
+    velocity is the air-relative one. At zero speed alpha = beta = 0; a non-finite component
+    makes all three NaN.
     """
     v = np.asarray(velocity_flu, dtype=float)
     speed = np.linalg.norm(v, axis=-1)
+    finite = np.all(np.isfinite(v), axis=-1)
     with np.errstate(invalid="ignore", divide="ignore"):
-        beta = np.arcsin(np.clip(-v[..., 1] / speed, -1.0, 1.0))
-    return speed, np.arctan2(-v[..., 2], v[..., 0]), beta
+        beta = np.where(speed > 0.0, np.arcsin(np.clip(-v[..., 1] / speed, -1.0, 1.0)), 0.0)
+        alpha = np.arctan2(-v[..., 2], v[..., 0])
+    nan = np.nan
+    return (np.where(finite, speed, nan), np.where(finite, alpha, nan),
+            np.where(finite, beta, nan))

@@ -6,7 +6,6 @@ the four numbers of a flight state, and the core's result into the output messag
 can be tested without ROS discovery.
 """
 
-import math
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -17,6 +16,7 @@ from std_msgs.msg import ColorRGBA, Float64MultiArray, MultiArrayDimension
 from visualization_msgs.msg import Marker, MarkerArray
 
 from hipex_ros.errors import FlightConditionError
+from hipex_ros.frames import air_data_from_flu_velocity
 
 #: Layout label of the `flight_state` input (one dimension, comma-separated field names).
 FLIGHT_STATE_KEYS = ("altitude_m", "airspeed_mps", "alpha_rad", "beta_rad")
@@ -79,36 +79,17 @@ def flight_state_from_array(msg):
     return tuple(float(v) for v in data)
 
 
-def air_data_from_flu_velocity(vx, vy, vz):
-    """
-    Return (airspeed, alpha, beta) from a body velocity in REP-103 FLU axes (DESIGN.md 1).
-
-    Source: DESIGN.md section 1, V_b = V (cos a cos b, sin b, sin a cos b) in FRD, with
-    FRD = (x, -y, -z) of FLU, hence alpha = atan2(-z, x) and beta = asin(-y / V) (Zipfel).
-    Still air is assumed: the body velocity is the air-relative velocity. At zero speed beta is 0.
-    Non-finite components give non-finite results (rejected later as "non-finite").
-    """
-    vx, vy, vz = float(vx), float(vy), float(vz)
-    airspeed = math.sqrt(vx * vx + vy * vy + vz * vz)
-    alpha = math.atan2(-vz, vx) if math.isfinite(airspeed) else math.nan
-    if not math.isfinite(airspeed):
-        beta = math.nan
-    elif airspeed == 0.0:
-        beta = 0.0
-    else:
-        beta = math.asin(min(1.0, max(-1.0, -vy / airspeed)))
-    return airspeed, alpha, beta
-
-
 def flight_state_from_odometry(msg, origin_altitude_m=0.0):
     """
     Return (altitude_m, airspeed_mps, alpha_rad, beta_rad) from a nav_msgs/Odometry.
 
     Altitude is origin_altitude_m plus pose.position.z; the twist is the body-frame
-    (child_frame_id, REP-103 FLU) velocity, converted by air_data_from_flu_velocity.
+    (child_frame_id, REP-103 FLU) velocity, converted by
+    hipex_ros.frames.air_data_from_flu_velocity.
     """
     linear = msg.twist.twist.linear
-    airspeed, alpha, beta = air_data_from_flu_velocity(linear.x, linear.y, linear.z)
+    airspeed, alpha, beta = (float(x) for x in air_data_from_flu_velocity(
+        (linear.x, linear.y, linear.z)))
     altitude = float(origin_altitude_m) + float(msg.pose.pose.position.z)
     return altitude, airspeed, alpha, beta
 

@@ -1,0 +1,91 @@
+"""
+The main job on the bundled generic hypersonic vehicle (the README's first command).
+
+1. imports the bundled vehicle STL and prints its geometry;
+2. evaluates one flight condition (30 km, Mach 10, alpha 5 deg) with every method;
+3. flies a constant-q (60 kPa) trajectory from 30 to 50 km, evaluates it at alpha from -5 to
+   10 deg with tangent-wedge as one batch, and writes the table and plots into `out/`.
+Run: `python -m hipex_ros.demo [--out DIR]`.
+"""
+
+import argparse
+import pathlib
+import sys
+import time
+
+import numpy as np
+
+from hipex_ros.errors import HipexError
+from hipex_ros.freestream import flight_conditions
+from hipex_ros.geometry import load_mesh
+from hipex_ros.geometry.bundled import bundled_mesh_path, DEFAULT_MESH
+from hipex_ros.integration import evaluate, Reference
+from hipex_ros.methods import METHODS
+
+#: The generic vehicle's planform area and length (the defaults of config/aero_node.yaml).
+VEHICLE_REFERENCE = Reference(area_m2=0.5, length_m=1.0, moment_ref_m=(0.0, 0.0, 0.0))
+
+
+def _geometry(mesh):
+    summary = mesh.summary()
+    (x0, y0, z0), (x1, y1, z1) = summary["bounds_m"]
+    print(f"Vehicle {DEFAULT_MESH}: {summary['faces']} faces, {summary['vertices']} vertices, "
+          f"area {summary['area_m2']:.4f} m^2, volume {summary['volume_m3']:.5f} m^3, "
+          f"watertight {summary['watertight']}")
+    print(f"  length {x1 - x0:.3f} m, span {y1 - y0:.3f} m, height {z1 - z0:.3f} m")
+
+
+def _point(mesh):
+    fc = flight_conditions(30000.0, mach=10.0, alpha_rad=np.radians(5.0))
+    print("\nOne point: 30 km, Mach 10, alpha 5 deg (S_ref 0.5 m^2, L_ref 1 m)")
+    print(f"  {'method':>19} {'CX':>9} {'CZ':>9} {'CD':>8} {'CL':>8} {'L/D':>6} {'Cm':>9} "
+          f"{'max Cp':>7} {'T max K':>8}")
+    for method in METHODS:
+        r = evaluate(mesh, fc, method, VEHICLE_REFERENCE).row(0)
+        print(f"  {method:>19} {r['CX']:>9.5f} {r['CZ']:>9.5f} {r['CD']:>8.5f} {r['CL']:>8.5f} "
+              f"{r['CL'] / r['CD']:>6.2f} {r['Cm']:>9.5f} {r['max_cp']:>7.4f} "
+              f"{r['max_temperature_k']:>8.1f}")
+
+
+def _trajectory(mesh, out):
+    from hipex_ros.output.plots import plot_batch, plot_trajectory
+    from hipex_ros.output.tables import write_table
+    from hipex_ros.trajectory import generate_trajectory, run_batch
+    trajectory = generate_trajectory("constant-q", 60000.0, 30000.0, 50000.0, 41)
+    alpha = np.arange(-5.0, 10.5, 1.0)
+    start = time.perf_counter()
+    table = run_batch(mesh, trajectory, "tangent-wedge", VEHICLE_REFERENCE, alpha_deg=alpha)
+    elapsed = time.perf_counter() - start
+    out.mkdir(parents=True, exist_ok=True)
+    write_table(trajectory, out / "trajectory_q60kPa.csv")
+    write_table(table, out / "run_q60kPa_tangent_wedge.csv")
+    plot_trajectory(trajectory, out / "trajectory_q60kPa.png")
+    plot_batch(table, out / "run_q60kPa_tangent_wedge.png")
+    print(f"\nConstant-q 60 kPa trajectory, 30-50 km, {len(trajectory)} points x {alpha.size} "
+          f"alpha, tangent-wedge: {len(table)} rows in {elapsed * 1e3:.0f} ms")
+    at_zero = table[np.isclose(table["alpha_deg"], 0.0)]
+    for _, r in at_zero.iloc[::10].iterrows():
+        print(f"  {r['altitude_m'] / 1e3:5.1f} km  Mach {r['mach']:5.2f}  CX {r['CX']:.5f}  "
+              f"CZ {r['CZ']:.5f}  max T {r['max_temperature_k']:.0f} K")
+    print(f"  written: {out}/trajectory_q60kPa.csv, run_q60kPa_tangent_wedge.csv and PNG plots")
+
+
+def main(argv=None):
+    """Run the demonstration; returns the exit status."""
+    parser = argparse.ArgumentParser(prog="hipex-demo", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", default="out", help="output folder (default ./out)")
+    args = parser.parse_args(argv)
+    try:
+        mesh = load_mesh(bundled_mesh_path())
+        _geometry(mesh)
+        _point(mesh)
+        _trajectory(mesh, pathlib.Path(args.out))
+    except HipexError as exc:
+        print(f"hipex demo: error: {exc}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
