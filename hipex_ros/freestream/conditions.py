@@ -14,12 +14,13 @@ REASONS = ("non-finite", "altitude out of range", "negative airspeed", "subsonic
            "alpha out of range", "beta out of range")
 
 
-def check_flight_states(altitude_m, airspeed_mps, alpha_rad, beta_rad):
+def check_flight_states(altitude_m, airspeed_mps, alpha_rad, beta_rad, speed_of_sound_mps=None):
     """
     Reason each flight state cannot be evaluated ("" where it can), DESIGN.md section 4.
 
     Rejected: NaN or infinite values, an altitude outside the US76 range, negative airspeed,
     airspeed below Mach 1, |alpha| or |beta| above 90 deg.  Returns an array of str.
+    `speed_of_sound_mps`, when the caller has it already, saves the atmosphere look-up.
     """
     h, v, a, b = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in
                                        (altitude_m, airspeed_mps, alpha_rad, beta_rad)))
@@ -35,7 +36,10 @@ def check_flight_states(altitude_m, airspeed_mps, alpha_rad, beta_rad):
     ok = reason == ""
     if np.any(ok):
         sound = np.full(h.shape, np.nan)
-        sound[ok] = us76(h[ok]).speed_of_sound_mps
+        if speed_of_sound_mps is None:
+            sound[ok] = us76(h[ok]).speed_of_sound_mps
+        else:
+            sound[ok] = np.broadcast_to(speed_of_sound_mps, h.shape)[ok]
         subsonic = np.zeros(h.shape, dtype=bool)
         subsonic[ok] = v[ok] < sound[ok]
         mark(subsonic, REASONS[3])
@@ -97,7 +101,7 @@ def flight_conditions(altitude_m, *, velocity_mps=None, mach=None, alpha_rad=0.0
     atm = us76(h)
     a = np.asarray(atm.speed_of_sound_mps, dtype=float).reshape(-1)
     velocity = speed if mach is None else speed * a
-    reason = check_flight_states(h, velocity, alpha, beta)
+    reason = check_flight_states(h, velocity, alpha, beta, speed_of_sound_mps=a)
     bad = np.flatnonzero(reason != "")
     if bad.size:
         i = bad[0]

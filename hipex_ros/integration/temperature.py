@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from hipex_ros.gasdynamics import normal_shock, oblique_shock_weak
+from hipex_ros.gasdynamics import normal_shock, weak_shock_angle
 
 
 def stagnation_temperature(temperature_k, mach, gamma=1.4):
@@ -22,6 +22,9 @@ def flow_temperature(temperature_k, mach, theta_rad, gamma=1.4):
         np.asarray(temperature_k, dtype=float), np.asarray(mach, dtype=float),
         np.asarray(theta_rad, dtype=float))
     windward = theta > 0.0
-    shock = oblique_shock_weak(mach, np.where(windward, theta, 0.0), gamma)
-    ratio = np.where(shock.attached, shock.T2_T1, normal_shock(mach, gamma).T2_T1)
+    beta = weak_shock_angle(mach, np.where(windward, theta, 0.0), gamma)  # NaN: detached
+    # An oblique shock's T2/T1 is the normal shock's at the normal Mach number M sin(beta);
+    # a detached shock has a normal-shock part at M itself.
+    normal_mach = np.where(np.isnan(beta), mach, mach * np.sin(np.nan_to_num(beta)))
+    ratio = normal_shock(np.maximum(normal_mach, 1.0), gamma).T2_T1
     return temperature_k * np.where(windward, ratio, 1.0)
