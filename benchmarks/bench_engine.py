@@ -29,10 +29,12 @@ def best_time(function, repeat):
 
 
 def sphere(faces):
-    """A unit-diameter icosphere with about `faces` faces (20 * 4^level)."""
-    level = int(round(np.log(faces / 20) / np.log(4)))
+    """Exactly `faces` faces of a unit-diameter icosphere."""
+    level = int(np.ceil(np.log(faces / 20) / np.log(4)))
     tm = trimesh.creation.icosphere(subdivisions=level, radius=0.5)
-    return mesh_from_arrays(tm.vertices, tm.faces, watertight=True, winding_consistent=True)
+    # The first `faces` faces of the finer sphere: an open patch, which costs the same per face.
+    return mesh_from_arrays(tm.vertices, tm.faces[:faces], watertight=False,
+                            winding_consistent=True)
 
 
 def main():

@@ -59,7 +59,7 @@ def test_rotating_mesh_and_flow_together_changes_nothing(seed, roll, pitch, yaw,
 @pytest.fixture
 def uniform_method():
     """A temporary registered method with Cp = 1 on every face, shadow included."""
-    register_method("uniform-test", "Cp = 1 everywhere")(
+    register_method("uniform-test", "Cp = 1 everywhere", zero_in_shadow=False)(
         lambda sin_theta, mach, gamma: (np.ones_like(sin_theta), None))
     yield "uniform-test"
     del METHODS["uniform-test"]

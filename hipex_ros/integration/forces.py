@@ -30,6 +30,8 @@ POINT_KEYS = (
 
 #: Elements (conditions x faces) per block; 2^18 float64 = 2 MiB keeps a block in cache.
 BLOCK_ELEMENTS = 1 << 18
+#: Up to this many conditions in a block, a method with Cp = 0 in shadow runs on lit faces only.
+FEW_CONDITIONS = 8
 
 
 @dataclass(frozen=True)
@@ -169,12 +171,18 @@ def evaluate(mesh, conditions, method, reference, gamma=1.4, block_elements=BLOC
             kc = k[c0:c1]
             return (bounds, (sin_theta @ loads[f0:f1]) * kc[:, None],
                     kc * np.square(np.maximum(top, 0.0)), top, None, None)
+        face_loads, face_areas = loads[f0:f1], mesh.areas[f0:f1]
+        if law.zero_in_shadow and c1 - c0 <= FEW_CONDITIONS:
+            # Few conditions (the live case): the law runs on the faces some condition sees.
+            lit = np.flatnonzero(sin_theta.max(axis=0) > 0.0)
+            sin_theta, face_loads, face_areas = sin_theta[:, lit], face_loads[lit], face_areas[lit]
         cp, detached = law.cp(sin_theta, mach[c0:c1, None], gamma)
         count = area = None
         if detached is not None and detached.any():
             count = np.count_nonzero(detached, axis=1)
-            area = np.where(detached, mesh.areas[f0:f1], 0.0).sum(axis=1)
-        return bounds, cp @ loads[f0:f1], cp.max(axis=1), top, count, area
+            area = np.where(detached, face_areas, 0.0).sum(axis=1)
+        top_cp = cp.max(axis=1, initial=0.0) if law.zero_in_shadow else cp.max(axis=1)
+        return bounds, cp @ face_loads, top_cp, top, count, area
 
     # Blocks are independent: numpy releases the GIL in its kernels, so threads use the cores.
     # The partial results are reduced here, in one thread.

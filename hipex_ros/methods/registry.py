@@ -26,16 +26,23 @@ class Method:
     cp: Callable
     description: str
     sin2_coefficient: Optional[Callable] = None
+    zero_in_shadow: bool = True
 
 
 METHODS = {}
 
 
-def register_method(name, description, sin2_coefficient=None):
-    """Register the decorated function as the Cp law called `name`."""
+def register_method(name, description, sin2_coefficient=None, zero_in_shadow=True):
+    """
+    Register the decorated function as the Cp law called `name`.
+
+    `zero_in_shadow` (true for the laws here: Cp(sin theta = 0) = 0) lets the integration skip
+    faces in shadow; a shadow method that loads leeward faces registers it false.
+    """
     def decorate(function):
         METHODS[name] = Method(name=name, cp=function, description=description,
-                               sin2_coefficient=sin2_coefficient)
+                               sin2_coefficient=sin2_coefficient,
+                               zero_in_shadow=zero_in_shadow)
         return function
     return decorate
 
