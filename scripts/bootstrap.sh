@@ -10,4 +10,5 @@ if [ ! -x "$VENV/bin/python" ]; then
 fi
 "$VENV/bin/python" -m pip install --quiet --upgrade pip
 "$VENV/bin/python" -m pip install --quiet -r requirements-test.txt
-"$VENV/bin/python" -m pip install --quiet --no-deps -e .
+# compat mode: a plain path entry, so a colcon install on PYTHONPATH takes precedence.
+"$VENV/bin/python" -m pip install --quiet --no-deps -e . --config-settings editable_mode=compat

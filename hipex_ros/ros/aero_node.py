@@ -446,6 +446,8 @@ def main(argv=None):
             executor.shutdown(timeout_sec=1.0)
             node.destroy_node()
         return 0
+    except KeyboardInterrupt:  # Ctrl-C during start-up or shutdown: a clean stop all the same
+        return 0
     finally:
         rclpy.try_shutdown()
 
