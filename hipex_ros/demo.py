@@ -4,8 +4,11 @@ The main job on the bundled generic hypersonic vehicle (the README's first comma
 1. imports the bundled vehicle STL and prints its geometry;
 2. evaluates one flight condition (30 km, Mach 10, alpha 5 deg) with every method;
 3. flies a constant-q (60 kPa) trajectory from 30 to 50 km, evaluates it at alpha from -5 to
-   10 deg with tangent-wedge as one batch, and writes the table and plots into `out/`.
-Run: `python -m hipex_ros.demo [--out DIR]`.
+   10 deg with tangent-wedge as one batch, and writes the table and plots into `out/`;
+4. replays the bundled example bag (the same climb with an alpha sweep, 300 flight states)
+   through a live aero_node over ROS 2 (a private domain, localhost only) and prints the
+   coefficients as they arrive.
+Run: `python -m hipex_ros.demo [--out DIR] [--rate X] [--no-ros]`.
 """
 
 import argparse
@@ -70,17 +73,86 @@ def _trajectory(mesh, out):
     print(f"  written: {out}/trajectory_q60kPa.csv, run_q60kPa_tangent_wedge.csv and PNG plots")
 
 
+def _replay(rate):
+    import os
+    import random
+    import threading
+
+    import rclpy
+    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+    from rclpy.parameter import Parameter
+    from std_msgs.msg import Float64MultiArray
+
+    from hipex_ros.bag.example import example_bag_path
+    from hipex_ros.bag.replay import replay_bag
+    from hipex_ros.ros.aero_node import AeroNode, OUTPUT_QOS
+    from hipex_ros.ros.messages import COEFFICIENT_KEYS
+
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    domain = int(os.environ.get("ROS_DOMAIN_ID") or random.randrange(100, 200))
+    context = rclpy.Context()
+    rclpy.init(context=context, domain_id=domain)
+    received = []
+    node = AeroNode(context=context, parameter_overrides=[
+        Parameter("method", value="tangent-wedge"), Parameter("publish_markers", value=False)])
+    listener = rclpy.create_node("hipex_demo_listener", context=context)
+    column = {key: i for i, key in enumerate(COEFFICIENT_KEYS)}
+
+    def show(msg):
+        received.append(msg.data)
+        if len(received) % 20 == 1:
+            v = msg.data
+            print(f"  #{len(received):3d}  Mach {v[column['mach']]:5.2f}  "
+                  f"q {v[column['dynamic_pressure_pa']] / 1e3:5.1f} kPa  "
+                  f"CD {v[column['CD']]:.4f}  CL {v[column['CL']]:+.4f}  "
+                  f"Cm {v[column['Cm']]:+.5f}  max T {v[column['max_temperature_k']]:6.0f} K",
+                  flush=True)
+
+    listener.create_subscription(Float64MultiArray, "aero/coefficients", show, OUTPUT_QOS)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    executor.add_node(listener)
+    def spin():
+        try:
+            executor.spin()
+        except ExternalShutdownException:  # the context was shut down: the normal end
+            pass
+
+    spinner = threading.Thread(target=spin, daemon=True)
+    spinner.start()
+    print(f"\nLive: example bag -> aero_node (tangent-wedge, ROS domain {domain}) at {rate}x")
+    try:
+        summary = replay_bag(example_bag_path(), rate=rate, context=context,
+                             wait_for_subscribers_s=10.0)
+        deadline = time.monotonic() + 5.0
+        while len(received) < summary["messages"] and time.monotonic() < deadline:
+            time.sleep(0.05)
+    finally:
+        rclpy.try_shutdown(context=context)  # ends executor.spin in the spinner thread
+        spinner.join(timeout=5.0)
+        executor.shutdown(timeout_sec=1.0)
+        node.destroy_node()
+        listener.destroy_node()
+    print(f"  {summary['messages']} flight states replayed, {len(received)} coefficient sets "
+          f"received, {node.evaluations} evaluated, rejected: {sum(node.rejections.values())}")
+
+
 def main(argv=None):
     """Run the demonstration; returns the exit status."""
     parser = argparse.ArgumentParser(prog="hipex-demo", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", default="out", help="output folder (default ./out)")
+    parser.add_argument("--rate", type=float, default=5.0,
+                        help="replay speed of the example bag (default 5x: about 6 s)")
+    parser.add_argument("--no-ros", action="store_true", help="skip the live ROS 2 part")
     args = parser.parse_args(argv)
     try:
         mesh = load_mesh(bundled_mesh_path())
         _geometry(mesh)
         _point(mesh)
         _trajectory(mesh, pathlib.Path(args.out))
+        if not args.no_ros:
+            _replay(args.rate)
     except HipexError as exc:
         print(f"hipex demo: error: {exc}", file=sys.stderr)
         return 2
