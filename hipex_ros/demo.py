@@ -112,6 +112,7 @@ def _replay(rate):
     executor = SingleThreadedExecutor(context=context)
     executor.add_node(node)
     executor.add_node(listener)
+
     def spin():
         try:
             executor.spin()
