@@ -217,12 +217,14 @@ def test_replay_into_aero_node(tmp_path, ros_context, sphere_stl):
         with probe.lock:
             coeffs = [m.data for m in probe.got["aero/coefficients"]]
             bodies = list(probe.got["aero/body_coefficients"])
-        for i, (kind, stamp, _) in enumerate(inputs):
-            assert coeffs[i][3] == pytest.approx(res["CX"][i], rel=1e-9, abs=1e-12)
-            assert coeffs[i][6] == pytest.approx(res["CD"][i], rel=1e-9)
-            if kind == "odom":   # the node keeps the odometry header stamp
-                got = bodies[i].header.stamp
-                assert got.sec * 1_000_000_000 + got.nanosec == stamp
+        # Two topics: the node may answer a queued burst of one before the other, so outputs
+        # are matched to inputs by their (distinct) Mach number, not by arrival order.
+        got = np.array(sorted((c[0], c[3], c[6]) for c in coeffs))
+        want = np.array(sorted(zip(res["mach"], res["CX"], res["CD"])))
+        np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-12)
+        # The node keeps the odometry header stamp.
+        stamps = {b.header.stamp.sec * 1_000_000_000 + b.header.stamp.nanosec for b in bodies}
+        assert {stamp for kind, stamp, _ in inputs if kind == "odom"} <= stamps
         np.testing.assert_allclose(res["CD"], 1.0, rtol=0.03)   # Newtonian sphere, analytic
     finally:
         probe.close()
