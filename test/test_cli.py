@@ -60,6 +60,24 @@ def test_point_text_output(capsys, sphere_stl):
     assert all(key in text for key in POINT_KEYS)
 
 
+def test_point_writes_vtk_and_png(tmp_path, sphere_stl):
+    """`hipex point --vtk --png`: per-face Cp in the VTK equals the sine-squared law."""
+    vtk, png = tmp_path / "faces.vtk", tmp_path / "faces.png"
+    assert main(["point", str(sphere_stl), "--units", "mm", "--method", "newtonian",
+                 "--altitude-m", "30000", "--mach", "8", "--sref-m2", "1", "--vtk", str(vtk),
+                 "--png", str(png)]) == 0
+    assert png.stat().st_size > 10_000 and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    words = vtk.read_text().split()
+    n_faces = int(words[words.index("CELL_DATA") + 1])
+
+    def scalars(name):  # SCALARS name type 1 / LOOKUP_TABLE default / values
+        i = next(i for i, w in enumerate(words) if w == "SCALARS" and words[i + 1] == name)
+        return np.array(words[i + 6:i + 6 + n_faces], dtype=float)
+
+    cp, theta = scalars("cp"), np.radians(scalars("theta_deg"))
+    np.testing.assert_allclose(cp, 2 * np.sin(np.maximum(theta, 0.0)) ** 2, atol=1e-12)
+
+
 @pytest.mark.parametrize("argv, reason", [
     (["geometry", "missing.stl"], "no such mesh file"),
     (["point", "{mesh}", "--method", "newtonian", "--altitude-m", "90000", "--mach", "5",

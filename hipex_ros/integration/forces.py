@@ -28,8 +28,12 @@ POINT_KEYS = (
     "detached_faces", "detached_area_fraction", "method",
 )
 
-#: Elements (conditions x faces) per block; 2^18 float64 = 2 MiB keeps a block in cache.
-BLOCK_ELEMENTS = 1 << 18
+#: Elements (conditions x faces) per block: 2^16 float64 = 512 KiB, so that a block and the
+#: few temporaries of a Cp law stay in a core's L2 cache (3x faster than 2^18 for
+#: tangent-wedge on this machine, benchmarks/bench_engine.py).
+BLOCK_ELEMENTS = 1 << 16
+#: Conditions a block spans at least (when there are as many): face data reused in cache.
+CONDITIONS_PER_BLOCK = 4
 #: Up to this many conditions in a block, a method with Cp = 0 in shadow runs on lit faces only.
 FEW_CONDITIONS = 8
 
@@ -154,7 +158,9 @@ def evaluate(mesh, conditions, method, reference, gamma=1.4, block_elements=BLOC
     max_sin = np.full(n_cond, -np.inf)
     detached_count = np.zeros(n_cond, dtype=np.int64)
     detached_area = np.zeros(n_cond)
-    face_step = min(n_face, block_elements)
+    # A block spans at least CONDITIONS_PER_BLOCK conditions (when there are as many), so
+    # that the face data of a large mesh, read from memory once, serves several conditions.
+    face_step = min(n_face, max(1024, block_elements // min(n_cond, CONDITIONS_PER_BLOCK)))
     cond_step = max(1, block_elements // face_step)
     blocks = [(c0, min(n_cond, c0 + cond_step), f0, min(n_face, f0 + face_step))
               for f0 in range(0, n_face, face_step) for c0 in range(0, n_cond, cond_step)]
@@ -178,9 +184,11 @@ def evaluate(mesh, conditions, method, reference, gamma=1.4, block_elements=BLOC
             sin_theta, face_loads, face_areas = sin_theta[:, lit], face_loads[lit], face_areas[lit]
         cp, detached = law.cp(sin_theta, mach[c0:c1, None], gamma)
         count = area = None
-        if detached is not None and detached.any():
-            count = np.count_nonzero(detached, axis=1)
-            area = np.where(detached, face_areas, 0.0).sum(axis=1)
+        if detached is not None:
+            rows, cols = np.nonzero(detached)
+            if rows.size:
+                count = np.bincount(rows, minlength=c1 - c0)
+                area = np.bincount(rows, weights=face_areas[cols], minlength=c1 - c0)
         top_cp = cp.max(axis=1, initial=0.0) if law.zero_in_shadow else cp.max(axis=1)
         return bounds, cp @ face_loads, top_cp, top, count, area
 

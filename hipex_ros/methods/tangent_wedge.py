@@ -16,13 +16,13 @@ def tangent_wedge_cp(sin_theta, mach, gamma):
     Beyond the detachment angle theta_max(M, gamma) the face takes the modified Newtonian
     Cp,max sin^2 theta (DESIGN.md section 1) and is flagged as detached.
     """
-    theta = np.arcsin(sin_theta)
-    p_ratio, attached = oblique_pressure_ratio(mach, theta, gamma)
-    detached = ~attached
+    p_ratio, attached = oblique_pressure_ratio(mach, np.arcsin(sin_theta), gamma)
+    detached = np.logical_not(attached, out=attached)
     cp = p_ratio
     cp -= 1.0
     cp *= 2.0 / (gamma * mach * mach)
-    if detached.any():
-        newtonian = rayleigh_pitot_cp_max(mach, gamma) * (sin_theta * sin_theta)
-        np.copyto(cp, np.broadcast_to(newtonian, cp.shape), where=detached)
+    where = np.nonzero(detached)  # usually few faces: the fallback is computed on them only
+    if where[0].size:
+        cp_max = np.broadcast_to(rayleigh_pitot_cp_max(mach, gamma), cp.shape)[where]
+        cp[where] = cp_max * np.square(sin_theta[where])
     return cp, detached
