@@ -161,6 +161,7 @@ def evaluate(mesh, conditions, method, reference, gamma=1.4, block_elements=BLOC
     # A block spans at least CONDITIONS_PER_BLOCK conditions (when there are as many), so
     # that the face data of a large mesh, read from memory once, serves several conditions.
     face_step = min(n_face, max(1024, block_elements // min(n_cond, CONDITIONS_PER_BLOCK)))
+    face_step = -(-n_face // -(-n_face // face_step))  # equal face blocks, no small remainder
     cond_step = max(1, block_elements // face_step)
     blocks = [(c0, min(n_cond, c0 + cond_step), f0, min(n_face, f0 + face_step))
               for f0 in range(0, n_face, face_step) for c0 in range(0, n_cond, cond_step)]
