@@ -5,7 +5,7 @@ Writes a bag of N random valid flight_state messages (not timed), then times eac
 hipex_ros.bag.process: reading and decoding the bag, checking and evaluating every message in
 one batch, writing the output bag (6 N messages) and writing a table; prints messages per
 second for each phase, for the whole job and for the bag handling alone (all but the physics).
-Meshes: icospheres of 5 120 and 20 480 faces, the two levels around 10 k faces.
+Meshes: 10 000 faces (and 5 120, 20 480 unless --quick) of a unit-diameter icosphere.
 Run: `.venv/bin/python benchmarks/bench_bag.py [--messages N] [--quick]`.
 """
 
@@ -47,7 +47,7 @@ def main():
     parser.add_argument("--quick", action="store_true", help="10 k messages, one mesh")
     args = parser.parse_args()
     n = 10_000 if args.quick else args.messages
-    levels = (4,) if args.quick else (4, 5)
+    face_counts = (10_000,) if args.quick else (5_120, 10_000, 20_480)
     config = process.node_config(overrides={"method": args.method})
     print(f"{n} flight_state messages, method {args.method}; target "
           f">= {TARGET_MSG_PER_S} msg/s")
@@ -60,9 +60,10 @@ def main():
         states = flight_states(n)
         for storage in ("mcap", "sqlite3"):
             bag = write_flight_state_bag(tmp / f"in-{storage}", times_ns, states, storage)
-            for level in levels:
-                tm = trimesh.creation.icosphere(subdivisions=level, radius=0.5)
-                mesh = mesh_from_arrays(tm.vertices, tm.faces)
+            for level in face_counts:
+                tm = trimesh.creation.icosphere(subdivisions=5, radius=0.5)
+                mesh = mesh_from_arrays(tm.vertices, tm.faces[:level], watertight=False,
+                                        winding_consistent=True)
                 process.process_inputs(process.read_bag_inputs(bag), config, mesh)  # warm-up
                 inputs, t_read = timed(lambda: process.read_bag_inputs(bag))
                 done, t_eval = timed(lambda: process.process_inputs(inputs, config, mesh))
