@@ -97,3 +97,33 @@ def test_moment_about_offset_reference_is_transferred(thin_plate):
     np.testing.assert_allclose(offset.moment_nm, expected, rtol=1e-10, atol=1e-6)
     # The plate's centre of pressure is its centre: no pitching moment about the origin.
     np.testing.assert_allclose(at_origin["Cm"], 0.0, atol=1e-9)
+
+
+def test_sideslip_on_vertical_plate_gives_side_force_and_drag():
+    """
+    Vertical plate (normal +-y) at sideslip beta: CYw = -CL_plate(beta), CD = CD_plate(beta).
+
+    With V_b = V (cos b, sin b, 0) the wind comes from the right wing, pushes the plate to the
+    left (CY < 0), and in wind axes the side force is cos(b) CY (DESIGN.md section 1).
+    """
+    table = reference("newtonian_flat_plate.csv")
+    table = table[table["alpha_deg"] < 90]
+    plate = to_mesh(trimesh.creation.box(extents=(1.0, 1e-4, 1.0)))
+    res = _run(plate, 0.0, table["alpha_deg"].to_numpy())
+    np.testing.assert_allclose(res["CYw"], -table["CL"], rtol=1e-2, atol=1e-4)
+    np.testing.assert_allclose(res["CD"], table["CD"], rtol=1e-2, atol=3e-4)
+    np.testing.assert_allclose(res["CY"], -table["CN"], rtol=1e-3)
+    np.testing.assert_allclose(res["CL"], 0.0, atol=1e-12)
+
+
+def test_tail_plate_gives_nose_down_pitching_moment():
+    """A plate 1.5 m behind the reference point at alpha > 0: Cm = -CN d / L_ref (nose down)."""
+    table = reference("newtonian_flat_plate.csv")
+    tm = trimesh.creation.box(extents=(1.0, 1.0, 1e-4))
+    tm.apply_translation([-1.5, 0.0, 0.0])
+    alpha = table["alpha_deg"].to_numpy()
+    fc = flight_conditions(30000.0, mach=10.0, alpha_rad=np.radians(alpha))
+    res = evaluate(to_mesh(tm), fc, "newtonian", Reference(1.0, length_m=0.5))
+    np.testing.assert_allclose(res["Cm"], -table["CN"] * 1.5 / 0.5, rtol=1e-3, atol=1e-6)
+    np.testing.assert_allclose(res["Cl"], 0.0, atol=1e-9)
+    np.testing.assert_allclose(res["Cn"], 0.0, atol=1e-9)

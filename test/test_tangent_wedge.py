@@ -88,3 +88,17 @@ def test_tangent_wedge_on_cone_gives_wedge_not_cone_pressure():
         res = evaluate(to_mesh(tm), fc, "tangent-wedge", Reference(np.pi * radius ** 2))
         np.testing.assert_allclose(-res["CX"], row["cp_tangent_wedge"], rtol=2e-3)
         assert -res["CX"][0] > row["cp_cone"]
+
+
+@pytest.mark.parametrize("mach", [5, 10, 20])
+def test_sphere_temperatures_against_normal_shock_and_total_temperature(fine_sphere, mach):
+    """Sphere: hottest gas = normal-shock T2 (normal_shock.csv); T0 = T (1 + 0.2 M^2) above it."""
+    t_ratio = reference("normal_shock.csv").set_index("mach").loc[float(mach), "T2_T1"]
+    fc = flight_conditions(ALTITUDE, mach=float(mach))
+    for method in ("newtonian", "tangent-wedge"):
+        res = evaluate(fine_sphere, fc, method, Reference(np.pi * 0.25))
+        np.testing.assert_allclose(res["max_temperature_k"] / fc.temperature_k, t_ratio,
+                                   rtol=1e-4)
+        np.testing.assert_allclose(res["stagnation_temperature_k"] / fc.temperature_k,
+                                   1.0 + 0.2 * mach ** 2, rtol=1e-12)
+        assert res["stagnation_temperature_k"][0] > res["max_temperature_k"][0]
