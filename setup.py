@@ -28,7 +28,6 @@ setup(
     maintainer_email="hipex@example.com",
     description="Hypersonic aerodynamics of STL meshes by local surface inclination methods",
     license="Apache-2.0",
-    tests_require=["pytest"],
     entry_points={
         "console_scripts": [
             "hipex = hipex_ros.cli.main:main",
