@@ -22,17 +22,14 @@ def body_velocity_direction(alpha_rad, beta_rad):
 
 def wind_to_body(alpha_rad, beta_rad):
     """Rotation matrix T_BW taking wind-axis components to body axes (Zipfel eq. 3.17)."""
-    alpha = np.asarray(alpha_rad, dtype=float)
-    beta = np.asarray(beta_rad, dtype=float)
-    alpha, beta = np.broadcast_arrays(alpha, beta)
+    alpha, beta = np.broadcast_arrays(np.asarray(alpha_rad, dtype=float),
+                                      np.asarray(beta_rad, dtype=float))
     ca, sa, cb, sb = np.cos(alpha), np.sin(alpha), np.cos(beta), np.sin(beta)
-    zero = np.zeros_like(ca)
-    rows = [
-        [ca * cb, -ca * sb, -sa],
-        [sb, cb, zero],
-        [sa * cb, -sa * sb, ca],
-    ]
-    return np.stack([np.stack(r, axis=-1) for r in rows], axis=-2)
+    t = np.empty(alpha.shape + (3, 3))
+    t[..., 0, 0], t[..., 0, 1], t[..., 0, 2] = ca * cb, -ca * sb, -sa
+    t[..., 1, 0], t[..., 1, 1], t[..., 1, 2] = sb, cb, 0.0
+    t[..., 2, 0], t[..., 2, 1], t[..., 2, 2] = sa * cb, -sa * sb, ca
+    return t
 
 
 def body_to_wind(alpha_rad, beta_rad):

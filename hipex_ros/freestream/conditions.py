@@ -12,6 +12,7 @@ _HALF_PI = 0.5 * np.pi
 #: Rejection reasons of `check_flight_states`, in the order they are tested.
 REASONS = ("non-finite", "altitude out of range", "negative airspeed", "subsonic",
            "alpha out of range", "beta out of range")
+_REASON_TEXT = np.array(("",) + REASONS)
 
 
 def check_flight_states(altitude_m, airspeed_mps, alpha_rad, beta_rad, speed_of_sound_mps=None):
@@ -24,28 +25,26 @@ def check_flight_states(altitude_m, airspeed_mps, alpha_rad, beta_rad, speed_of_
     """
     h, v, a, b = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in
                                        (altitude_m, airspeed_mps, alpha_rad, beta_rad)))
-    reason = np.full(h.shape, "", dtype=object)
+    code = np.zeros(h.shape, dtype=np.int8)  # 0: accepted, k: REASONS[k - 1], first one wins
 
-    def mark(mask, text):
-        reason[(reason == "") & mask] = text
+    def mark(mask, k):
+        code[(code == 0) & mask] = k
 
-    mark(~(np.isfinite(h) & np.isfinite(v) & np.isfinite(a) & np.isfinite(b)), REASONS[0])
-    in_range = (h >= ALTITUDE_MIN_M) & (h <= ALTITUDE_MAX_M)
-    mark(~in_range, REASONS[1])
-    mark(v < 0.0, REASONS[2])
-    ok = reason == ""
-    if np.any(ok):
-        sound = np.full(h.shape, np.nan)
-        if speed_of_sound_mps is None:
-            sound[ok] = us76(h[ok]).speed_of_sound_mps
-        else:
-            sound[ok] = np.broadcast_to(speed_of_sound_mps, h.shape)[ok]
-        subsonic = np.zeros(h.shape, dtype=bool)
-        subsonic[ok] = v[ok] < sound[ok]
-        mark(subsonic, REASONS[3])
-    mark(np.abs(a) > _HALF_PI, REASONS[4])
-    mark(np.abs(b) > _HALF_PI, REASONS[5])
-    return reason.astype(str)
+    with np.errstate(invalid="ignore"):
+        mark(~(np.isfinite(h) & np.isfinite(v) & np.isfinite(a) & np.isfinite(b)), 1)
+        mark(~((h >= ALTITUDE_MIN_M) & (h <= ALTITUDE_MAX_M)), 2)
+        mark(v < 0.0, 3)
+        ok = code == 0
+        if ok.any():
+            sound = np.full(h.shape, np.nan)
+            if speed_of_sound_mps is None:
+                sound[ok] = us76(h[ok]).speed_of_sound_mps
+            else:
+                sound[ok] = np.broadcast_to(speed_of_sound_mps, h.shape)[ok]
+            mark(ok & (v < sound), 4)
+        mark(np.abs(a) > _HALF_PI, 5)
+        mark(np.abs(b) > _HALF_PI, 6)
+    return _REASON_TEXT[code]
 
 
 @dataclass(frozen=True, eq=False)

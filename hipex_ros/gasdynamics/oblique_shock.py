@@ -28,7 +28,11 @@ def deflection_angle(mach, beta_rad, gamma=1.4):
     below the Mach angle.  Broadcast over arrays.
     """
     m, g = check_mach_gamma(mach, gamma)
-    beta = np.asarray(beta_rad, dtype=np.float64)
+    return _deflection(m, np.asarray(beta_rad, dtype=np.float64), g)
+
+
+def _deflection(m, beta, g):
+    """Body of `deflection_angle` for validated float64 arrays."""
     m2 = m * m
     sin_b = np.sin(beta)
     cos_b = np.cos(beta)
@@ -45,12 +49,17 @@ def theta_max(mach, gamma=1.4):
     theta-beta-M relation.  Returns (theta_max_rad, beta_at_theta_max_rad), broadcast arrays.
     """
     m, g = check_mach_gamma(mach, gamma)
+    return _theta_max(m, g)
+
+
+def _theta_max(m, g):
+    """Body of `theta_max` for validated float64 arrays."""
     m2 = m * m
     gp1 = g + 1.0
     root = np.sqrt(gp1 * (gp1 / 16.0 * m2 * m2 + 0.5 * (g - 1.0) * m2 + 1.0))
     sin2 = np.minimum((0.25 * gp1 * m2 - 1.0 + root) / (g * m2), 1.0)
     beta = np.arcsin(np.sqrt(sin2))
-    return deflection_angle(m, beta, g), beta
+    return _deflection(m, beta, g), beta
 
 
 class _Coefficients(NamedTuple):
@@ -74,7 +83,7 @@ def _coefficients(m, g):
     a = 1.0 + 0.5 * (g - 1.0) * m2
     b = 1.0 + 0.5 * (g + 1.0) * m2
     e = 3.0 * a / (b * mm)
-    t_max, b_max = theta_max(m, g)
+    t_max, b_max = _theta_max(m, g)
     k = 2.0 * g / (g + 1.0)
     return _Coefficients(scale=b / (3.0 * np.sqrt(mm)), half=0.5 * (1.0 + e), e=e, m2m1=m2m1,
                          c4=4.0 * k * m2, c0=1.0 - k, theta_max=t_max, beta_max=b_max)
