@@ -270,17 +270,28 @@ def decode_float64_arrays(raws, width=4):
         values[good] = picked.view("<f8").reshape(-1, width)
     reasons[complete & ~good] = WRONG_LENGTH
     reasons[le & ~complete] = UNDECODABLE
-    for i in np.flatnonzero(~le):
-        try:
-            msg = jazzy_typestore().deserialize_cdr(bytes(raws[i]), FLIGHT_STATE_TYPE)
-        except Exception:  # any failure of a third-party decoder: a bad message, counted
-            reasons[i] = UNDECODABLE
-            continue
+    for i, msg in _decode_slowly(raws, ~le, FLIGHT_STATE_TYPE, reasons):
         if len(msg.data) != width:
             reasons[i] = WRONG_LENGTH
         else:
             values[i] = np.asarray(msg.data, dtype=float)
     return values, reasons.astype(str)
+
+
+def _decode_slowly(raws, which, msgtype, reasons):
+    """
+    Yield (index, message) for the raws selected by `which`, decoded one by one by rosbags.
+
+    The path for what the vectorized little-endian decoders do not take (big-endian CDR);
+    a message rosbags cannot decode is marked UNDECODABLE in `reasons` and skipped.
+    """
+    for i in np.flatnonzero(which):
+        try:
+            msg = jazzy_typestore().deserialize_cdr(bytes(raws[i]), msgtype)
+        except Exception:  # any failure of a third-party decoder: a bad message, counted
+            reasons[i] = UNDECODABLE
+            continue
+        yield i, msg
 
 
 def decode_odometry(raws):
@@ -321,12 +332,7 @@ def decode_odometry(raws):
         velocity[ok] = vel_bytes.view("<f8").reshape(-1, 3)
     reasons[le & ~ok] = UNDECODABLE
     stamp[le & ~ok] = 0
-    for i in np.flatnonzero(~le):
-        try:
-            msg = jazzy_typestore().deserialize_cdr(bytes(raws[i]), ODOMETRY_TYPE)
-        except Exception:  # any failure of a third-party decoder: a bad message, counted
-            reasons[i] = UNDECODABLE
-            continue
+    for i, msg in _decode_slowly(raws, ~le, ODOMETRY_TYPE, reasons):
         stamp[i] = int(msg.header.stamp.sec) * 1_000_000_000 + int(msg.header.stamp.nanosec)
         p, v = msg.pose.pose.position, msg.twist.twist.linear
         position[i] = (p.x, p.y, p.z)

@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 
-from hipex_ros.errors import HipexError, TableError
+from hipex_ros.errors import TableError
 from hipex_ros.geometry import load_mesh, UNITS
 from hipex_ros.integration import Reference
 from hipex_ros.methods import METHODS
@@ -100,9 +100,3 @@ def _plain(value):
 def print_json(obj):
     """Print `obj` as one JSON object (strict JSON: NaN and infinities become null)."""
     print(json.dumps(_plain(obj), allow_nan=False))
-
-
-def require_finite(name, value):
-    """Raise HipexError unless `value` is a finite number."""
-    if not np.all(np.isfinite(value)):
-        raise HipexError(f"{name} must be finite, got {value}")

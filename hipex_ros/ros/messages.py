@@ -20,7 +20,6 @@ from hipex_ros.frames import air_data_from_flu_velocity
 
 #: Layout label of the `flight_state` input (one dimension, comma-separated field names).
 FLIGHT_STATE_KEYS = ("altitude_m", "airspeed_mps", "alpha_rad", "beta_rad")
-FLIGHT_STATE_LABEL = ",".join(FLIGHT_STATE_KEYS)
 
 #: Fields of `aero/coefficients`, in order (DESIGN.md section 3).
 COEFFICIENT_KEYS = (
@@ -327,8 +326,3 @@ def diagnostic_values(msg, name):
 def stamp_to_seconds(stamp):
     """Return a builtin_interfaces/Time as float seconds."""
     return stamp.sec + 1e-9 * stamp.nanosec
-
-
-def zero_stamp():
-    """Return a zero builtin_interfaces/Time."""
-    return Time(sec=0, nanosec=0)
