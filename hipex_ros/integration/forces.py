@@ -17,6 +17,7 @@ import numpy as np
 
 from hipex_ros.errors import HipexError
 from hipex_ros.frames import body_to_wind, body_velocity_direction
+from hipex_ros.integration import cones
 from hipex_ros.integration.temperature import flow_temperature, stagnation_temperature
 from hipex_ros.methods import get_method
 
@@ -138,21 +139,22 @@ def _face_loads(mesh, moment_ref_m):
     return value
 
 
-def evaluate(mesh, conditions, method, reference, gamma=1.4, block_elements=BLOCK_ELEMENTS):
-    """
-    Aerodynamic coefficients of `mesh` for every condition of `conditions` (DESIGN.md sec. 1).
+def _face_pairs(mesh):
+    """Cached per mesh: the quadratic-form weights of the face normals (cones.face_pairs)."""
+    value = mesh._cache.get("pairs")
+    if value is None:
+        value = mesh._cache["pairs"] = cones.face_pairs(mesh.normals)
+    return value
 
-    Vectorized over conditions x faces in blocks of about `block_elements` elements.
-    """
-    law = get_method(method)
-    gamma = float(gamma)
-    if not (np.isfinite(gamma) and gamma > 1.0):
-        raise HipexError(f"gamma must be a number above 1, got {gamma}")
-    n_cond, n_face = len(conditions), mesh.n_faces
-    loads, normals_t = _face_loads(mesh, reference.moment_ref_m)
-    direction = body_velocity_direction(conditions.alpha_rad, conditions.beta_rad)  # (C, 3)
-    mach = conditions.mach
 
+def _dense_sums(direction, mach, k, law, gamma, loads, normals_t, areas, block_elements):
+    """
+    Face-by-face sums [n A, r x n A] Cp (C, 6), max Cp, max sin(theta), detached count and area.
+
+    The conditions x faces array is cut into blocks of about `block_elements` elements, run on
+    the thread pool.
+    """
+    n_cond, n_face = direction.shape[0], normals_t.shape[1]
     sums = np.zeros((n_cond, 6))
     max_cp = np.full(n_cond, -np.inf)
     max_sin = np.full(n_cond, -np.inf)
@@ -166,8 +168,6 @@ def evaluate(mesh, conditions, method, reference, gamma=1.4, block_elements=BLOC
     blocks = [(c0, min(n_cond, c0 + cond_step), f0, min(n_face, f0 + face_step))
               for f0 in range(0, n_face, face_step) for c0 in range(0, n_cond, cond_step)]
 
-    k = None if law.sin2_coefficient is None else law.sin2_coefficient(mach, gamma)
-
     def block(bounds):
         c0, c1, f0, f1 = bounds
         sin_theta = direction[c0:c1] @ normals_t[:, f0:f1]
@@ -178,7 +178,7 @@ def evaluate(mesh, conditions, method, reference, gamma=1.4, block_elements=BLOC
             kc = k[c0:c1]
             return (bounds, (sin_theta @ loads[f0:f1]) * kc[:, None],
                     kc * np.square(np.maximum(top, 0.0)), top, None, None)
-        face_loads, face_areas = loads[f0:f1], mesh.areas[f0:f1]
+        face_loads, face_areas = loads[f0:f1], areas[f0:f1]
         if law.zero_in_shadow and c1 - c0 <= FEW_CONDITIONS:
             # Few conditions (the live case): the law runs on the faces some condition sees.
             lit = np.flatnonzero(sin_theta.max(axis=0) > 0.0)
@@ -204,6 +204,46 @@ def evaluate(mesh, conditions, method, reference, gamma=1.4, block_elements=BLOC
         if count is not None:
             detached_count[c0:c1] += count
             detached_area[c0:c1] += area
+    return sums, max_cp, max_sin, detached_count, detached_area
+
+
+def evaluate(mesh, conditions, method, reference, gamma=1.4, block_elements=BLOCK_ELEMENTS):
+    """
+    Aerodynamic coefficients of `mesh` for every condition of `conditions` (DESIGN.md sec. 1).
+
+    Vectorized over conditions x faces in blocks of about `block_elements` elements; with
+    many conditions, a Cp = k sin^2(theta) law is summed exactly by direction cones (cones.py).
+    """
+    law = get_method(method)
+    gamma = float(gamma)
+    if not (np.isfinite(gamma) and gamma > 1.0):
+        raise HipexError(f"gamma must be a number above 1, got {gamma}")
+    n_cond = len(conditions)
+    loads, normals_t = _face_loads(mesh, reference.moment_ref_m)
+    direction = body_velocity_direction(conditions.alpha_rad, conditions.beta_rad)  # (C, 3)
+    mach = conditions.mach
+    k = None if law.sin2_coefficient is None else law.sin2_coefficient(mach, gamma)
+
+    if k is not None and n_cond >= cones.MIN_CONE_CONDITIONS:
+        # Many conditions of a Cp = k sin^2(theta) law: exact sums by direction cones, the
+        # conditions of small cones face by face.
+        index, cone_sum, top, dense = cones.cone_sums(direction, normals_t,
+                                                      _face_pairs(mesh), loads)
+        sums = np.empty((n_cond, 6))
+        max_cp, max_sin = np.empty(n_cond), np.empty(n_cond)
+        detached_count, detached_area = np.zeros(n_cond, dtype=np.int64), np.zeros(n_cond)
+        sums[index] = cone_sum * k[index, None]
+        max_sin[index] = top
+        max_cp[index] = k[index] * np.square(np.maximum(top, 0.0))
+        if dense.size:
+            parts = _dense_sums(direction[dense], mach[dense], k[dense], law, gamma, loads,
+                                normals_t, mesh.areas, block_elements)
+            for column, part in zip((sums, max_cp, max_sin, detached_count, detached_area),
+                                    parts):
+                column[dense] = part
+    else:
+        sums, max_cp, max_sin, detached_count, detached_area = _dense_sums(
+            direction, mach, k, law, gamma, loads, normals_t, mesh.areas, block_elements)
 
     body = -sums[:, :3] / reference.area_m2
     moment = -sums[:, 3:] / (reference.area_m2 * reference.length_m)
