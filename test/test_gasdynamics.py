@@ -12,8 +12,10 @@ import numpy as np
 import pytest
 
 from hipex_ros.errors import FlightConditionError
+from conftest import reference
 from hipex_ros.gasdynamics import (normal_shock, oblique_pressure_ratio, oblique_shock_weak,
-                                   rayleigh_pitot_cp_max, theta_max, weak_shock_angle)
+                                   rayleigh_pitot_cp_max, shock_temperature_ratio, theta_max,
+                                   weak_shock_angle)
 import hipex_ros.gasdynamics.oblique_shock as oblique_module
 
 DATA = pathlib.Path(__file__).parent / "data"
@@ -346,3 +348,15 @@ def test_large_arrays():
     np.testing.assert_array_equal(attached, theta <= theta_max(mach)[0])
     flat = oblique_pressure_ratio(np.full(theta.size, 7.0), theta.ravel())[0]
     np.testing.assert_allclose(flat, oblique_pressure_ratio(7.0, theta)[0].ravel(), rtol=1e-15)
+
+
+def test_shock_temperature_ratio_against_the_tables():
+    """T2/T1: oblique table where attached, normal-shock table beyond theta_max, 1 in shadow."""
+    table = reference("oblique_shock_weak.csv")
+    ratio = shock_temperature_ratio(table["mach"].to_numpy(), np.radians(table["theta_deg"]))
+    np.testing.assert_allclose(ratio, table["T2_T1"], rtol=1e-4)
+    normal = reference("normal_shock.csv").set_index("mach")
+    mach = np.array([2.0, 5.0, 10.0])
+    theta = np.array([np.radians(60.0), -0.2, np.nan])
+    np.testing.assert_allclose(shock_temperature_ratio(mach, theta),
+                               [normal.loc[2.0, "T2_T1"], 1.0, 1.0], rtol=1e-4)

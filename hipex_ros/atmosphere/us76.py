@@ -48,6 +48,10 @@ def _layer_bases():
 
 
 _T_BASE, _P_BASE = _layer_bases()
+#: Per layer: the exponent g0 M0 / (R* L_M,b) of eq. 33a (0 in the isothermal layers, where
+#: eq. 33b applies) and whether the layer is isothermal.
+_ISOTHERMAL = _LAPSE == 0.0
+_EXPONENT = np.divide(_GMR, _LAPSE, out=np.zeros_like(_LAPSE), where=~_ISOTHERMAL)
 
 
 @dataclass(frozen=True, eq=False)
@@ -105,16 +109,13 @@ def us76(altitude_m):
     """
     z = _check_altitude(altitude_m)
     h = geopotential_altitude(z)
-    layer = np.clip(np.searchsorted(_H_BASE, h, side="right") - 1, 0, _H_BASE.size - 1)
+    layer = np.searchsorted(_H_BASE[1:], h, side="right")  # h >= 0: layers 0..6
     h_b = _H_BASE[layer]
     t_b = _T_BASE[layer]
-    lapse = _LAPSE[layer]
     dh = h - h_b
-    t_m = t_b + lapse * dh
-    isothermal = lapse == 0.0
-    with np.errstate(divide="ignore", invalid="ignore"):
-        exponent = np.where(isothermal, 0.0, _GMR / np.where(isothermal, 1.0, lapse))
-        ratio = np.where(isothermal, np.exp(-_GMR * dh / t_b), (t_b / t_m) ** exponent)
+    t_m = t_b + _LAPSE[layer] * dh
+    ratio = np.where(_ISOTHERMAL[layer], np.exp(-_GMR * dh / t_b),
+                     (t_b / t_m) ** _EXPONENT[layer])
     pressure = _P_BASE[layer] * ratio
     density = pressure * M0_KG_KMOL / (R_STAR * t_m)
     sound = np.sqrt(GAMMA_AIR * R_STAR * t_m / M0_KG_KMOL)

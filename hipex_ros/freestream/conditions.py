@@ -91,23 +91,27 @@ def flight_conditions(altitude_m, *, velocity_mps=None, mach=None, alpha_rad=0.0
     if (velocity_mps is None) == (mach is None):
         raise FlightConditionError("give exactly one of velocity_mps and mach")
     speed = velocity_mps if mach is None else mach
-    h, speed, alpha, beta = (np.atleast_1d(x).astype(float) for x in
+    h, speed, alpha, beta = (np.array(x, dtype=float).reshape(-1) for x in
                              np.broadcast_arrays(altitude_m, speed, alpha_rad, beta_rad))
-    h, speed, alpha, beta = (x.reshape(-1) for x in (h, speed, alpha, beta))
     finite = np.isfinite(h)
     if not finite.all():
         raise FlightConditionError(f"altitude is not finite: {h[~finite][0]}")
     atm = us76(h)
     a = np.asarray(atm.speed_of_sound_mps, dtype=float).reshape(-1)
     velocity = speed if mach is None else speed * a
-    reason = check_flight_states(h, velocity, alpha, beta, speed_of_sound_mps=a)
-    bad = np.flatnonzero(reason != "")
-    if bad.size:
-        i = bad[0]
-        raise FlightConditionError(
-            f"flight condition {i} rejected ({reason[i]}): altitude {h[i]} m, "
-            f"airspeed {velocity[i]} m/s, alpha {alpha[i]} rad, beta {beta[i]} rad"
-            + (f" ({bad.size} bad conditions in all)" if bad.size > 1 else ""))
+    # The checks of check_flight_states, in one expression for the common all-good case
+    # (NaN fails every comparison); check_flight_states names the reasons otherwise.
+    good = np.isfinite(velocity) & (velocity >= a) & (np.abs(alpha) <= _HALF_PI) \
+        & (np.abs(beta) <= _HALF_PI)
+    if not good.all():
+        reason = check_flight_states(h, velocity, alpha, beta, speed_of_sound_mps=a)
+        bad = np.flatnonzero(reason != "")
+        if bad.size:
+            i = bad[0]
+            raise FlightConditionError(
+                f"flight condition {i} rejected ({reason[i]}): altitude {h[i]} m, "
+                f"airspeed {velocity[i]} m/s, alpha {alpha[i]} rad, beta {beta[i]} rad"
+                + (f" ({bad.size} bad conditions in all)" if bad.size > 1 else ""))
     return FlightConditions(
         altitude_m=h, velocity_mps=velocity, mach=velocity / a, alpha_rad=alpha, beta_rad=beta,
         temperature_k=np.asarray(atm.temperature_k, dtype=float).reshape(-1),

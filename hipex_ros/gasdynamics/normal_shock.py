@@ -32,6 +32,14 @@ def check_mach_gamma(mach, gamma):
     return m, g
 
 
+def _temperature_ratio(m, g):
+    """T2/T1 = (2 g M^2 - (g - 1)) ((g - 1) M^2 + 2) / ((g + 1)^2 M^2) (NACA 1135 eq. 95)."""
+    m2 = m * m
+    gm1 = g - 1.0
+    gp1 = g + 1.0
+    return (2.0 * g * m2 - gm1) * (gm1 * m2 + 2.0) / (gp1 * gp1 * m2)
+
+
 class NormalShock(NamedTuple):
     """Normal-shock state: downstream Mach number and downstream/upstream ratios."""
 
@@ -59,7 +67,7 @@ def normal_shock(mach, gamma=1.4):
     expansion = gm1 * m2 + 2.0           # (gamma - 1) M^2 + 2
     p2_p1 = shock / gp1
     rho2_rho1 = gp1 * m2 / expansion
-    t2_t1 = p2_p1 / rho2_rho1
+    t2_t1 = _temperature_ratio(m, g)
     mach2 = np.sqrt(expansion / shock)
     p02_p01 = rho2_rho1 ** (g / gm1) * (gp1 / shock) ** (1.0 / gm1)
     p02_p1 = (0.5 * gp1 * m2) ** (g / gm1) * (gp1 / shock) ** (1.0 / gm1)

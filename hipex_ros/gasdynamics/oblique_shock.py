@@ -12,7 +12,7 @@ from typing import NamedTuple
 import numpy as np
 
 from hipex_ros.errors import FlightConditionError
-from hipex_ros.gasdynamics.normal_shock import check_mach_gamma
+from hipex_ros.gasdynamics.normal_shock import _temperature_ratio, check_mach_gamma
 
 #: Elements per block of the vectorized solvers (temporaries of one block stay in cache).
 BLOCK_ELEMENTS = 1 << 15
@@ -299,6 +299,21 @@ def weak_shock_angle(mach, theta_rad, gamma=1.4):
     """
     m, g, theta, coef, shape = _prepare(mach, theta_rad, gamma)
     return _weak_beta(theta, m, coef, shape)
+
+
+def shock_temperature_ratio(mach, theta_rad, gamma=1.4):
+    """
+    Static temperature ratio T2/T1 across the shock of a deflection theta (NACA 1135 eq. 95).
+
+    The weak attached oblique shock's T2/T1 is the normal shock's at the normal Mach number
+    M sin(beta), beta from `weak_shock_angle`; where the shock is detached (theta > theta_max)
+    the normal shock at M itself; 1 where theta <= 0 or theta is NaN.  Broadcast over arrays.
+    """
+    m, g, theta, coef, shape = _prepare(mach, theta_rad, gamma)
+    windward = theta > 0.0
+    beta = _weak_beta(np.where(windward, theta, 0.0), m, coef, shape)  # NaN: detached
+    normal_mach = np.where(np.isnan(beta), m, m * np.sin(beta))
+    return np.where(windward, _temperature_ratio(np.maximum(normal_mach, 1.0), g), 1.0)
 
 
 class ObliqueShock(NamedTuple):

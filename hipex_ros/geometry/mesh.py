@@ -44,7 +44,10 @@ class Mesh:
     @property
     def area(self):
         """Total surface area, m^2."""
-        return float(self.areas.sum())
+        value = self._cache.get("area")
+        if value is None:
+            value = self._cache["area"] = float(self.areas.sum())
+        return value
 
     @property
     def volume(self):

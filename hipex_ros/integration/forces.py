@@ -16,7 +16,7 @@ import threading
 import numpy as np
 
 from hipex_ros.errors import HipexError
-from hipex_ros.frames import body_to_wind, body_velocity_direction
+from hipex_ros.frames import body_velocity_direction, wind_to_body
 from hipex_ros.integration import cones
 from hipex_ros.integration.temperature import flow_temperature, stagnation_temperature
 from hipex_ros.methods import get_method
@@ -220,7 +220,8 @@ def evaluate(mesh, conditions, method, reference, gamma=1.4, block_elements=BLOC
         raise HipexError(f"gamma must be a number above 1, got {gamma}")
     n_cond = len(conditions)
     loads, normals_t = _face_loads(mesh, reference.moment_ref_m)
-    direction = body_velocity_direction(conditions.alpha_rad, conditions.beta_rad)  # (C, 3)
+    t_bw = wind_to_body(conditions.alpha_rad, conditions.beta_rad)  # (C, 3, 3)
+    direction = np.ascontiguousarray(t_bw[:, :, 0])  # airspeed direction, body axes (C, 3)
     mach = conditions.mach
     k = None if law.sin2_coefficient is None else law.sin2_coefficient(mach, gamma)
 
@@ -247,7 +248,7 @@ def evaluate(mesh, conditions, method, reference, gamma=1.4, block_elements=BLOC
 
     body = -sums[:, :3] / reference.area_m2
     moment = -sums[:, 3:] / (reference.area_m2 * reference.length_m)
-    wind = np.einsum("cij,cj->ci", body_to_wind(conditions.alpha_rad, conditions.beta_rad), body)
+    wind = np.matmul(body[:, None, :], t_bw)[:, 0, :]  # T_WB body = (body^T T_BW)^T
     q = conditions.dynamic_pressure_pa
     # The flow temperature rises monotonically with the local deflection (attached oblique
     # shock, then the normal shock beyond detachment), so its maximum is at the steepest face.

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from hipex_ros.gasdynamics import normal_shock, weak_shock_angle
+from hipex_ros.gasdynamics import shock_temperature_ratio
 
 
 def stagnation_temperature(temperature_k, mach, gamma=1.4):
@@ -12,19 +12,11 @@ def stagnation_temperature(temperature_k, mach, gamma=1.4):
 
 def flow_temperature(temperature_k, mach, theta_rad, gamma=1.4):
     """
-    Static temperature behind the local shock, DESIGN.md section 1 (NACA 1135 eqs. 94, 150).
+    Static temperature behind the local shock, DESIGN.md section 1 (NACA 1135 eqs. 95, 150).
 
     Oblique-shock T2/T1 at the deflection theta where the shock is attached, the normal-shock
-    T2/T1 at M where it is detached (theta > theta_max), the freestream T where theta <= 0.
-    Arrays broadcast.
+    T2/T1 at M where it is detached (theta > theta_max), the freestream T where theta <= 0
+    (gasdynamics.shock_temperature_ratio).  Arrays broadcast.
     """
-    temperature_k, mach, theta = np.broadcast_arrays(
-        np.asarray(temperature_k, dtype=float), np.asarray(mach, dtype=float),
-        np.asarray(theta_rad, dtype=float))
-    windward = theta > 0.0
-    beta = weak_shock_angle(mach, np.where(windward, theta, 0.0), gamma)  # NaN: detached
-    # An oblique shock's T2/T1 is the normal shock's at the normal Mach number M sin(beta);
-    # a detached shock has a normal-shock part at M itself.
-    normal_mach = np.where(np.isnan(beta), mach, mach * np.sin(np.nan_to_num(beta)))
-    ratio = normal_shock(np.maximum(normal_mach, 1.0), gamma).T2_T1
-    return temperature_k * np.where(windward, ratio, 1.0)
+    return np.asarray(temperature_k, dtype=float) * shock_temperature_ratio(mach, theta_rad,
+                                                                            gamma)
