@@ -527,7 +527,7 @@ def test_encoded_outputs_equal_node_messages(sphere_stl):
 @pytest.mark.parametrize("storage", ["mcap", "sqlite3"])
 def test_batched_writer_equals_per_message_writes(tmp_path, monkeypatch, storage):
     """Batched storage writes equal one Writer.write per message (several MCAP chunks)."""
-    n = 4000
+    n = 4001  # 24 006 rows: whole multi-row INSERTs and a shorter last one
     rng = np.random.default_rng(3)
     states = np.column_stack([rng.uniform(20e3, 60e3, n), rng.uniform(2e3, 7e3, n),
                               rng.uniform(-0.3, 0.3, n), rng.uniform(-0.1, 0.1, n)])

@@ -16,6 +16,7 @@ through the rosbags typestore one message at a time.
 """
 
 from collections import Counter
+from itertools import chain
 from dataclasses import dataclass
 import os
 from pathlib import Path
@@ -803,14 +804,33 @@ def _write_rows_mcap(writer, pairs, times):
         storage.channel_stats[connection.id] += n
 
 
+#: Rows per INSERT statement of the sqlite3 path (3 parameters each: within the 999 bound
+#: parameters of older SQLite builds).  Multi-row statements halve the per-row cost.
+_SQLITE_ROWS_PER_INSERT = 300
+
+
 def _write_rows_sqlite3(writer, pairs, times):
-    """Insert time-ordered messages into rosbags' sqlite3 writer in one executemany."""
-    ids = [connection.id for connection, _ in pairs]
-    blobs = [_split(rows) for _, rows in pairs]
-    writer.storage.cursor.executemany(
-        "INSERT INTO messages (topic_id, timestamp, data) VALUES(?, ?, ?)",
-        ((cid, timestamp, data[i]) for i, timestamp in enumerate(times)
-         for cid, data in zip(ids, blobs)))
+    """Insert time-ordered messages into rosbags' sqlite3 writer, many rows per statement."""
+    per_time = len(pairs)
+    ids = [connection.id for connection, _ in pairs] * len(times)
+    stamps = np.repeat(np.asarray(times, dtype=np.int64), per_time).tolist()
+    blobs = chain.from_iterable(zip(*(_split(rows) for _, rows in pairs)))
+    flat = list(chain.from_iterable(zip(ids, stamps, blobs)))
+    rows = len(ids)
+    step = _SQLITE_ROWS_PER_INSERT
+    cursor = writer.storage.cursor
+    whole = rows - rows % step
+    if whole:
+        statement = _insert_statement(step)
+        cursor.executemany(statement, (flat[3 * a:3 * (a + step)] for a in range(0, whole, step)))
+    if rows > whole:
+        cursor.execute(_insert_statement(rows - whole), flat[3 * whole:])
+
+
+def _insert_statement(rows):
+    """INSERT of `rows` messages into the rosbag2 sqlite3 messages table."""
+    return ("INSERT INTO messages (topic_id, timestamp, data) VALUES "
+            + ",".join(["(?, ?, ?)"] * rows))
 
 
 def write_rows(writer, pairs, times):
