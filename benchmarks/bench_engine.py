@@ -3,7 +3,9 @@ Speed of the aerodynamics engine: one evaluation and a batch of conditions, per 
 
 Prints, for icospheres of about 10 k and 1 M faces and each method: the time of one evaluation
 (one flight condition), ns per face for it, the time of a batch of conditions and ns per face
-per condition in that batch.  Run: `.venv/bin/python benchmarks/bench_engine.py [--quick]`.
+per condition in that batch.  Laws of the form k(M) sin^2(theta) sum batches by direction
+cones (hipex_ros/integration/cones.py); the rows marked "face by face" switch that off.
+Run: `.venv/bin/python benchmarks/bench_engine.py [--quick]`.
 """
 
 import argparse
@@ -14,8 +16,8 @@ import trimesh
 
 from hipex_ros.freestream import flight_conditions
 from hipex_ros.geometry import mesh_from_arrays
-from hipex_ros.integration import evaluate, Reference
-from hipex_ros.methods import METHODS
+from hipex_ros.integration import cones, evaluate, Reference
+from hipex_ros.methods import get_method, METHODS
 
 
 def best_time(function, repeat):
@@ -44,7 +46,8 @@ def main():
     args = parser.parse_args()
     ref = Reference(np.pi / 4)
     rng = np.random.default_rng(1)
-    print(f"{'faces':>9} {'method':>19} {'1 eval ms':>10} {'ns/face':>8} "
+    default_cone_conditions = cones.MIN_CONE_CONDITIONS
+    print(f"{'faces':>9} {'method':>31} {'1 eval ms':>10} {'ns/face':>8} "
           f"{'batch':>6} {'batch s':>8} {'ns/face/cond':>13} {'cond/s':>9}")
     for n_faces, batch in ((10_000, 1000), (1_000_000, 20 if args.quick else 100)):
         mesh = sphere(n_faces)
@@ -52,14 +55,19 @@ def main():
         many = flight_conditions(rng.uniform(20e3, 60e3, batch), mach=rng.uniform(5, 25, batch),
                                  alpha_rad=np.radians(rng.uniform(-20, 20, batch)),
                                  beta_rad=np.radians(rng.uniform(-5, 5, batch)))
-        for method in METHODS:
+        variants = [(m, False) for m in METHODS] + [
+            (m, True) for m in METHODS if get_method(m).sin2_coefficient is not None]
+        for method, face_by_face in variants:
+            cones.MIN_CONE_CONDITIONS = 10 ** 9 if face_by_face else default_cone_conditions
             evaluate(mesh, one, method, ref)  # warm-up
             t1 = best_time(lambda: evaluate(mesh, one, method, ref),
                            repeat=20 if mesh.n_faces < 1e5 else 3)
             tb = best_time(lambda: evaluate(mesh, many, method, ref), repeat=2)
-            print(f"{mesh.n_faces:>9} {method:>19} {t1 * 1e3:>10.3f} "
+            label = method + (" face by face" if face_by_face else "")
+            print(f"{mesh.n_faces:>9} {label:>31} {t1 * 1e3:>10.3f} "
                   f"{t1 / mesh.n_faces * 1e9:>8.1f} {batch:>6} {tb:>8.3f} "
                   f"{tb / (mesh.n_faces * batch) * 1e9:>13.1f} {batch / tb:>9.0f}")
+        cones.MIN_CONE_CONDITIONS = default_cone_conditions
 
 
 if __name__ == "__main__":

@@ -124,8 +124,13 @@ class Client:
     def spin_until(self, count, timeout):
         """Spin until `count` results have arrived or timeout seconds have passed."""
         deadline = time.perf_counter() + timeout
-        while len(self.arrivals) < count and time.perf_counter() < deadline:
-            self.executor.spin_once(timeout_sec=0.001)
+        while len(self.arrivals) < count:
+            left = deadline - time.perf_counter()
+            if left <= 0.0:
+                break
+            # One wait until the next callback: a short timeout would rebuild the executor's
+            # wait set every time it expires, and a reply arriving meanwhile would wait.
+            self.executor.spin_once(timeout_sec=left)
         return len(self.arrivals) >= count
 
     def drain(self, quiet):

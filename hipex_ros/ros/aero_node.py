@@ -18,6 +18,7 @@ import time
 import numpy as np
 import rclpy
 from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import (
@@ -117,17 +118,14 @@ class AeroNode(Node):
         self._batch = {"state": "idle", "output": "", "rows": 0, "message": "", "runs": 0}
         self._batch_wake = self.create_guard_condition(lambda: None)
 
-        self.pub_coefficients = self.create_publisher(
-            Float64MultiArray, "aero/coefficients", OUTPUT_QOS)
-        self.pub_body = self.create_publisher(Vector3Stamped, "aero/body_coefficients", OUTPUT_QOS)
-        self.pub_wind = self.create_publisher(Vector3Stamped, "aero/wind_coefficients", OUTPUT_QOS)
-        self.pub_moment = self.create_publisher(
-            Vector3Stamped, "aero/moment_coefficients", OUTPUT_QOS)
-        self.pub_wrench = self.create_publisher(WrenchStamped, "aero/wrench", OUTPUT_QOS)
-        self.pub_temperature = self.create_publisher(
-            Temperature, "aero/max_temperature", OUTPUT_QOS)
-        self.pub_surface = self.create_publisher(MarkerArray, "aero/surface", MARKER_QOS)
-        self.pub_diagnostics = self.create_publisher(DiagnosticArray, "/diagnostics", OUTPUT_QOS)
+        self.pub_coefficients = self._output_publisher(Float64MultiArray, "aero/coefficients")
+        self.pub_body = self._output_publisher(Vector3Stamped, "aero/body_coefficients")
+        self.pub_wind = self._output_publisher(Vector3Stamped, "aero/wind_coefficients")
+        self.pub_moment = self._output_publisher(Vector3Stamped, "aero/moment_coefficients")
+        self.pub_wrench = self._output_publisher(WrenchStamped, "aero/wrench")
+        self.pub_temperature = self._output_publisher(Temperature, "aero/max_temperature")
+        self.pub_surface = self._output_publisher(MarkerArray, "aero/surface", MARKER_QOS)
+        self.pub_diagnostics = self._output_publisher(DiagnosticArray, "/diagnostics")
 
         self._sub_flight_state = self.create_subscription(
             Float64MultiArray, "flight_state", self._on_flight_state, INPUT_QOS)
@@ -138,6 +136,20 @@ class AeroNode(Node):
         self.create_timer(DIAGNOSTICS_PERIOD_S, self.publish_diagnostics)
         if config.publish_markers:          # build the marker template before spinning
             self._surface_builder(config.body_frame_id)
+
+    def _output_publisher(self, msg_type, topic, qos=OUTPUT_QOS):
+        """
+        Create an output publisher without QoS-event handlers.
+
+        rclpy's default handlers (incompatible QoS, incompatible type) are two waitables per
+        publisher that the executor polls on every wake-up: 16 for the outputs, 0.1-0.2 ms of
+        latency per message here. Our outputs offer reliable volatile QoS, which only a
+        transient-local subscriber finds incompatible, and a subscriber's own handlers report
+        that on its side. The input subscriptions keep theirs.
+        """
+        return self.create_publisher(
+            msg_type, topic, qos,
+            event_callbacks=PublisherEventCallbacks(use_default_callbacks=False))
 
     # ------------------------------------------------------------------ parameters
     @property
