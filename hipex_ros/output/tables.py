@@ -74,24 +74,6 @@ def _write_xlsx(frame, path):
     workbook.save(path)
 
 
-def _write_csv(frame, path):
-    """
-    CSV through pyarrow's writer: the shortest repr that reads back to the same double.
-
-    Ten times faster than DataFrame.to_csv (100 k rows x 30 columns: 0.5 s against 5 s).
-    NaN is written as an empty field, as pandas does; a frame arrow cannot type (mixed
-    object columns) goes through DataFrame.to_csv.
-    """
-    import pyarrow
-    from pyarrow import csv
-    try:
-        table = pyarrow.Table.from_pandas(frame, preserve_index=False)
-    except pyarrow.ArrowException:
-        frame.to_csv(path, index=False)
-        return
-    csv.write_csv(table, str(path), write_options=csv.WriteOptions(quoting_style="needed"))
-
-
 def write_table(frame, path):
     """Write a DataFrame to XLSX, CSV or Parquet by the suffix of `path`; return the Path."""
     path = Path(path)
@@ -100,7 +82,7 @@ def write_table(frame, path):
         path.parent.mkdir(parents=True, exist_ok=True)
     try:
         if fmt == "csv":
-            _write_csv(frame, path)
+            frame.to_csv(path, index=False)
         elif fmt == "xlsx":
             _write_xlsx(frame, path)
         else:
