@@ -155,9 +155,6 @@ def _dense_sums(direction, mach, k, law, gamma, loads, normals_t, areas, block_e
     the thread pool.
     """
     n_cond, n_face = direction.shape[0], normals_t.shape[1]
-    sums = np.zeros((n_cond, 6))
-    max_cp = np.full(n_cond, -np.inf)
-    max_sin = np.full(n_cond, -np.inf)
     detached_count = np.zeros(n_cond, dtype=np.int64)
     detached_area = np.zeros(n_cond)
     # A block spans at least CONDITIONS_PER_BLOCK conditions (when there are as many), so
@@ -193,11 +190,18 @@ def _dense_sums(direction, mach, k, law, gamma, loads, normals_t, areas, block_e
         top_cp = cp.max(axis=1, initial=0.0) if law.zero_in_shadow else cp.max(axis=1)
         return bounds, cp @ face_loads, top_cp, top, count, area
 
+    if len(blocks) == 1:  # one block (the live case): its results are the sums
+        _, part, part_cp, part_sin, count, area = block(blocks[0])
+        return (part, part_cp, part_sin,
+                detached_count if count is None else count.astype(np.int64),
+                detached_area if area is None else area)
     # Blocks are independent: numpy releases the GIL in its kernels, so threads use the cores.
     # The partial results are reduced here, in one thread.
-    pool = _thread_pool() if len(blocks) > 1 else None
-    for (c0, c1, _, _), part, part_cp, part_sin, count, area in (
-            pool.map(block, blocks) if pool else map(block, blocks)):
+    pool = _thread_pool()
+    sums = np.zeros((n_cond, 6))
+    max_cp = np.full(n_cond, -np.inf)
+    max_sin = np.full(n_cond, -np.inf)
+    for (c0, c1, _, _), part, part_cp, part_sin, count, area in pool.map(block, blocks):
         sums[c0:c1] += part
         np.maximum(max_cp[c0:c1], part_cp, out=max_cp[c0:c1])
         np.maximum(max_sin[c0:c1], part_sin, out=max_sin[c0:c1])
