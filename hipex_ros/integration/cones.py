@@ -8,7 +8,7 @@ delta about an axis D see every face with D . n_f > sin(delta) lit and every fac
 D . n_f <= -sin(delta) in shadow.  On the lit set max(0, d . n)^2 = (d . n)^2 =
 sum_jk d_j d_k n_j n_k, so that set's sum is a quadratic form in d, whose 6 x 6 matrix is
 built once per cone.  Only the faces of the band |D . n_f| <= sin(delta) are evaluated for
-every condition.  The result equals the face-by-face sum to rounding (test_integration.py).
+every condition.  The result equals the face-by-face sum to rounding (test/test_cones.py).
 Conditions are put into cones by the cube-map cell of their direction.
 """
 

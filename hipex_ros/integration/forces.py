@@ -193,7 +193,7 @@ def _dense_sums(direction, mach, k, law, gamma, loads, normals_t, areas, block_e
     if len(blocks) == 1:  # one block (the live case): its results are the sums
         _, part, part_cp, part_sin, count, area = block(blocks[0])
         return (part, part_cp, part_sin,
-                detached_count if count is None else count.astype(np.int64),
+                detached_count if count is None else count,
                 detached_area if area is None else area)
     # Blocks are independent: numpy releases the GIL in its kernels, so threads use the cores.
     # The partial results are reduced here, in one thread.
