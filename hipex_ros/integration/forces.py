@@ -391,4 +391,4 @@ def evaluate(mesh: "Mesh", conditions: "FlightConditions", method: str, referenc
     if viscous is None:
         return result
     from hipex_ros.integration.viscous_loads import add_viscous
-    return add_viscous(result, mesh, conditions, reference, viscous, gamma, gas, compiled)
+    return add_viscous(result, mesh, conditions, reference, viscous, gamma, gas, compiled, t_bw)

@@ -18,10 +18,15 @@ from hipex_ros.frames import wind_to_body
 VISCOUS_KEYS = ("CD_viscous", "CL_viscous", "CX_viscous", "CY_viscous", "CZ_viscous",
                 "Cl_viscous", "Cm_viscous", "Cn_viscous", "stagnation_heat_flux_wm2",
                 "max_heat_flux_wm2", "max_wall_temperature_k")
+#: The coefficients the friction adds to, in the row order of add_viscous's parts.
+_PART_KEYS = ("CX", "CY", "CZ", "CD", "CYw", "CL", "Cl", "Cm", "Cn")
+#: The rows of those parts that are VISCOUS_KEYS[:8], in that order.
+_VISCOUS_ROWS = [_PART_KEYS.index(key[:-len("_viscous")]) for key in VISCOUS_KEYS[:8]]
+_WIND_SIGNS = np.array([[-1.0], [1.0], [-1.0]])
 
 
 def add_viscous(result, mesh, conditions, reference, settings, gamma=1.4, gas="perfect",
-                compiled=None):
+                compiled=None, t_bw=None):
     """
     Return `result` (an AeroResult) with the friction loads added and VISCOUS_KEYS appended.
 
@@ -44,6 +49,8 @@ def add_viscous(result, mesh, conditions, reference, settings, gamma=1.4, gas="p
         those of equilibrium air (hipex_ros.viscous.equilibrium) whatever settings.gas says.
     compiled : bool or None
         The compiled per-face kernel (hipex_ros.viscous.compiled), as evaluate's `compiled`.
+    t_bw : (C, 3, 3) float or None
+        frames.wind_to_body of the conditions when the caller has it.
 
     Returns
     -------
@@ -56,7 +63,8 @@ def add_viscous(result, mesh, conditions, reference, settings, gamma=1.4, gas="p
     from hipex_ros.viscous import viscous_sums
     if gas != "perfect" and settings.gas != gas:
         settings = dataclasses.replace(settings, gas=gas)
-    t_bw = wind_to_body(conditions.alpha_rad, conditions.beta_rad)
+    if t_bw is None:
+        t_bw = wind_to_body(conditions.alpha_rad, conditions.beta_rad)
     direction = np.ascontiguousarray(t_bw[:, :, 0])
     sums = viscous_sums(mesh, conditions, direction, settings, reference.moment_ref_m, gamma,
                         map_func=_thread_pool().map,  # evaluate's worker threads
@@ -65,14 +73,12 @@ def add_viscous(result, mesh, conditions, reference, settings, gamma=1.4, gas="p
     body = sums.force_n / scale[:, None]
     moment = sums.moment_nm / (scale * reference.length_m)[:, None]
     wind = np.matmul(body[:, None, :], t_bw)[:, 0, :]
-    parts = {"CX": body[:, 0], "CY": body[:, 1], "CZ": body[:, 2], "CD": -wind[:, 0],
-             "CYw": wind[:, 1], "CL": -wind[:, 2], "Cl": moment[:, 0], "Cm": moment[:, 1],
-             "Cn": moment[:, 2]}
-    columns = dict(result)
-    for key, part in parts.items():
-        columns[key] = columns[key] + part
-    for key in VISCOUS_KEYS[:8]:
-        columns[key] = parts[key[:-len("_viscous")]]
+    # (9, C): CX CY CZ, CD CYw CL (wind axes, CD = -X_w, CL = -Z_w), Cl Cm Cn
+    parts = np.concatenate([body.T, wind.T * _WIND_SIGNS, moment.T])
+    columns = dict(result._columns)  # the AeroResult's dict, in POINT_KEYS order
+    totals = np.stack([columns[key] for key in _PART_KEYS]) + parts
+    columns.update(zip(_PART_KEYS, totals))
+    columns.update(zip(VISCOUS_KEYS[:8], parts[_VISCOUS_ROWS]))
     columns["stagnation_heat_flux_wm2"] = sums.stagnation_heat_flux_wm2
     columns["max_heat_flux_wm2"] = sums.max_heat_flux_wm2
     columns["max_wall_temperature_k"] = sums.max_wall_temperature_k

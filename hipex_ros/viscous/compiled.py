@@ -9,6 +9,7 @@ than "perfect" (equilibrium air solves its shocks iteratively, hipex_ros.viscous
 The two paths agree to rounding (test/test_viscous_kernel.py).
 """
 
+import functools
 import threading
 from typing import Optional
 
@@ -16,10 +17,9 @@ import numpy as np
 
 from hipex_ros.atmosphere.sutherland import SUTHERLAND_BETA, SUTHERLAND_S_K
 from hipex_ros.gasdynamics.normal_shock import check_mach_gamma
-from hipex_ros.gasdynamics.oblique_shock import _coefficients
 from hipex_ros.methods.kernels import numba_enabled
 from hipex_ros.viscous.reference_temperature import R_AIR
-from hipex_ros.viscous.wall_temperature import NEWTON_STEPS, STEFAN_BOLTZMANN
+from hipex_ros.viscous.wall_temperature import STEFAN_BOLTZMANN
 
 #: An evaluation of this many conditions x faces (about 0.15 s on the numpy path) uses the
 #: kernel when the call leaves it open (compiled None).
@@ -36,8 +36,9 @@ def _load():
     """Import hipex_ros.viscous.kernels and compile (or load) its kernel, once."""
     with _LOCK:
         if not _MODULE:
-            from hipex_ros.viscous import kernels
+            from hipex_ros.viscous import kernels, stagnation_kernel
             kernels.warm()
+            stagnation_kernel.warm()
             _MODULE.append(kernels)
     return _MODULE[0]
 
@@ -57,49 +58,63 @@ def warm(settings) -> None:
         kernel_module(settings, 0, True)
 
 
-def block_function(kernels, mesh, cond, direction, settings, gamma, geometry):
+@functools.lru_cache(maxsize=64)
+def _scalars(settings, gamma):
+    """The settings arrays of condition_table and face_block (ViscousSettings is frozen)."""
+    from hipex_ros.viscous.loads import STAGNATION_PASSES
+    fixed = (np.nan if settings.wall_temperature_k is None
+             else float(settings.wall_temperature_k))
+    base = [gamma, R_AIR, SUTHERLAND_BETA, SUTHERLAND_S_K]
+    condition = np.array(base + [settings.prandtl, settings.emissivity * STEFAN_BOLTZMANN,
+                                 fixed, float(settings.heating == "fay-riddell"),
+                                 STAGNATION_PASSES])
+    face = np.array(base + [float(np.sqrt(settings.prandtl)), float(np.cbrt(settings.prandtl)),
+                            settings.prandtl ** (-2.0 / 3.0) * gamma * R_AIR / (gamma - 1.0),
+                            settings.transition_reynolds,
+                            settings.emissivity * STEFAN_BOLTZMANN, fixed])
+    condition.flags.writeable = face.flags.writeable = False
+    return condition, face
+
+
+def block_function(kernels, mesh, conditions, direction, settings, gamma, condition_geometry,
+                   face_geometry):
     """
-    Return the compiled counterpart of viscous_sums's numpy block (loads._numpy_block).
+    Return the compiled counterpart of viscous_sums's numpy block, and q_s (C,).
 
     block(bounds) -> (rows, force, moment, max flux, max wall temperature) of that block of
-    conditions x faces, the same values to rounding.
+    conditions x faces (loads._numpy_block), the same values to rounding; the per-condition
+    table comes from viscous.stagnation_kernel.condition_table.
     """
-    n_area, r_area, r_cross_n = geometry
-    mach = cond.mach[:, 0]
-    m, g = check_mach_gamma(mach, gamma)
-    coef = _coefficients(m, g)
-    table = np.empty((mach.shape[0], kernels.N_CONDITION))
-    columns = (cond.mach, cond.temperature_k, cond.pressure_pa, cond.lead, cond.length,
-               cond.nose_radius, cond.stag_conductance, cond.stag_wall,
-               cond.stag.temperature_k, cond.stag.pressure_pa)
-    for k, column in enumerate(columns):
-        table[:, k] = column[:, 0]
-    for k, column in zip((kernels.SCALE, kernels.HALF, kernels.E, kernels.M2M1,
-                          kernels.THETA_MAX),
-                         (coef.scale, coef.half, coef.e, coef.m2m1, coef.theta_max)):
-        table[:, k] = np.broadcast_to(column, mach.shape)
-    table[:, kernels.SX:kernels.SZ + 1] = cond.stag_point
-    table[:, kernels.DX:kernels.DZ + 1] = direction
-    fixed = settings.wall_temperature_k
-    from hipex_ros.viscous.loads import OUTER_PASSES
-    scalars = np.array([gamma, R_AIR, SUTHERLAND_BETA, SUTHERLAND_S_K,
-                        float(np.sqrt(settings.prandtl)), float(np.cbrt(settings.prandtl)),
-                        settings.prandtl ** (-2.0 / 3.0) * gamma * R_AIR / (gamma - 1.0),
-                        settings.transition_reynolds, settings.emissivity * STEFAN_BOLTZMANN,
-                        np.nan if fixed is None else float(fixed), OUTER_PASSES, NEWTON_STEPS])
-    c2 = mesh._cache.get("viscous_c2")
-    if c2 is None:
-        c2 = mesh._cache["viscous_c2"] = np.einsum("ij,ij->i", mesh.centroids, mesh.centroids)
-    centroids = np.ascontiguousarray(mesh.centroids)
+    from hipex_ros.viscous import stagnation_kernel
+    lead, length, stag_face, radius = condition_geometry
+    mach, _ = check_mach_gamma(conditions.mach, gamma)
+    n_cond = mach.shape[0]
+    table = np.empty((n_cond, kernels.N_CONDITION))
+    q_s = np.empty(n_cond)
+    vector = (lambda a: np.ascontiguousarray(a, dtype=float).reshape(n_cond))
+    condition_scalars, scalars = _scalars(settings, gamma)
+    stagnation_kernel.condition_table(
+        vector(mach), vector(conditions.temperature_k), vector(conditions.pressure_pa),
+        vector(conditions.density_kgm3), vector(conditions.velocity_mps), lead, length,
+        vector(radius), np.ascontiguousarray(mesh.centroids[stag_face]), direction,
+        condition_scalars, table, q_s)
+    key = ("viscous_faces", id(face_geometry))
+    block_faces = mesh._cache.get(key)
+    if block_faces is None:  # per block of faces: (14, f), one contiguous row per quantity
+        faces_ = np.vstack(
+            [mesh.centroids.T, np.einsum("ij,ij->i", mesh.centroids, mesh.centroids)[None],
+             mesh.areas[None]] + [f.T for f in face_geometry])
+        block_faces = mesh._cache[key] = {"all": faces_}
 
     def block(bounds):
         rows, faces = bounds
-        out = np.empty((rows.stop - rows.start, kernels.N_OUT))
-        d = direction[rows]
-        sin_t = np.clip(d @ mesh.normals[faces].T, -1.0, 1.0)   # as loads.face_values
-        kernels.block_sums(table[rows], faces.start, faces.stop, sin_t, centroids,
-                           mesh.areas, n_area, r_area, r_cross_n, c2, scalars, out)
-        return (rows, d * out[:, :1] - out[:, 1:4], np.cross(out[:, 4:7], d) - out[:, 7:10],
-                out[:, 10], out[:, 11])
+        part = block_faces.get((faces.start, faces.stop))
+        if part is None:  # the block's columns, contiguous (a race only copies twice)
+            part = block_faces[faces.start, faces.stop] = np.ascontiguousarray(
+                block_faces["all"][:, faces])
+        sin_t = np.clip(direction[rows] @ mesh.normals[faces].T, -1.0, 1.0)  # as face_values
+        out = np.empty((sin_t.shape[0], kernels.N_OUT))
+        kernels.face_block(table[rows], sin_t, part, scalars, out)
+        return rows, out[:, 0:3], out[:, 3:6], out[:, 6], out[:, 7]
 
-    return block
+    return block, q_s

@@ -73,6 +73,10 @@ def leading_offsets(vertices: np.ndarray, direction: np.ndarray):
         max_v (v . d) - min_v (v . d), m.
 
     """
+    if direction.shape[0] * vertices.shape[0] <= BLOCK:  # one block (the live case)
+        proj = direction @ vertices.T
+        lead = proj.max(axis=1)
+        return lead, lead - proj.min(axis=1)
     lead = np.empty(direction.shape[0])
     top = np.empty(direction.shape[0])
     for rows in _blocks(direction.shape[0], vertices.shape[0]):  # blocks of conditions
@@ -125,10 +129,13 @@ def nose_radius(mesh, stagnation_face: np.ndarray) -> np.ndarray:
     if cache is None:
         cache = mesh._cache["nose_radius"] = np.full(mesh.n_faces, np.nan)
     stagnation_face = np.asarray(stagnation_face, dtype=np.int64)
-    missing = np.unique(stagnation_face[np.isnan(cache[stagnation_face])])
-    if missing.size:
+    radius = cache[stagnation_face]
+    unknown = np.isnan(radius)
+    if unknown.any():
+        missing = np.unique(stagnation_face[unknown])
         cache[missing] = _nose_radius(mesh, missing)
-    return cache[stagnation_face]
+        radius = cache[stagnation_face]
+    return radius
 
 
 def _nose_radius(mesh, faces):

@@ -1,16 +1,27 @@
 """
-Compiled per-face viscous arithmetic (numba): one pass over a block of conditions x faces.
+Compiled per-face viscous arithmetic (numba): friction weights and heating of a block.
 
-The perfect-gas body of hipex_ros.viscous.loads.face_values and of the block sums of
-viscous_sums, element by element in the same operations and order as the numpy path (whose
-docstrings name the sources): the tangent-wedge edge state (the weak root of Thompson's cubic,
-gasdynamics.oblique_shock._weak_root; NACA 1135 eqs. 128-132; the modified Newtonian state
-beyond detachment), the running length (geometry), the transition test, the nose region and
-Lees' distribution (stagnation), the recovery and reference temperatures and the flat plate
-(reference_temperature), the radiative-equilibrium wall (wall_temperature), and the friction
-force and moment sums.  Where numpy needs one array per intermediate and a pass over memory
-per operation, this keeps each face's values in registers.  The two paths agree to rounding
-(test/test_viscous_kernel.py: 1e-12).
+The perfect-gas body of hipex_ros.viscous.loads.face_values, element by element in the same
+formulas as the numpy path (whose docstrings name the sources): the tangent-wedge edge state
+(the weak root of Thompson's cubic, gasdynamics.oblique_shock._weak_root; NACA 1135 eqs.
+128-132; the modified Newtonian state beyond detachment, edge_state), the running length
+(geometry), the transition test, the nose region and Lees' distribution (stagnation), the
+recovery and reference temperatures and the flat plate (reference_temperature), and the
+radiative-equilibrium wall (wall_temperature).  The loops over faces are branch-free and use
+only +, *, /, sqrt and selects, so that the compiler runs them in SIMD lanes:
+
+- the weak root takes cos(acos(x)/3) from methods.kernels.tangent_wedge.cos_third (a
+  polynomial polished by Newton, to rounding), tan(asin s) = s / cos theta;
+- log10, the Schultz-Grunow power and the isentrope's power come from log_pos and exp_neg,
+  Lees' angle phi = acos(sin theta) from atan2_pos (methods.kernels.vector_math);
+- both branches of every choice (laminar or turbulent, attached or detached, nose or plate)
+  are computed and one is selected;
+- faces within 1e-9 of sin(theta_max) are decided afterwards by math.asin, as the numpy path
+  decides them (a rare scalar pass).
+
+The kernel writes the friction weights w = tau / cos theta and w sin theta of each face (the
+caller sums them with the numpy path's matrix products) and each condition's largest heat
+flux and wall temperature.  The two paths agree to rounding (test/test_viscous_kernel.py).
 
 Import only where numba is installed (hipex_ros.methods.kernels.numba_enabled); `load` does.
 """
@@ -20,226 +31,276 @@ import math
 import numpy as np
 
 from hipex_ros.methods.kernels import njit
+from hipex_ros.methods.kernels.tangent_wedge import cos_third
+from hipex_ros.methods.kernels.vector_math import atan2_pos, exp_neg, log_pos
 from hipex_ros.viscous.stagnation import G_SERIES, SERIES_PHI
+from hipex_ros.viscous.wall_temperature import NEWTON_STEPS, OUTER_PASSES
 
 _THIRD = 1.0 / 3.0
-#: Columns of the per-condition array of `block_sums` (loads._kernel_conditions).
-(MACH, TEMPERATURE, PRESSURE, LEAD, LENGTH, RADIUS, STAG_H, STAG_WALL, STAG_T0, STAG_P0,
- SCALE, HALF, E, M2M1, THETA_MAX, SX, SY, SZ, DX, DY, DZ) = range(21)
-N_CONDITION = 21
-#: Columns of the per-condition output: sum w A, sum w sin n A (3), sum w r A (3),
-#: sum w sin r x n A (3), max flux, max wall temperature.
-N_OUT = 12
+_INV_LN10 = 1.0 / math.log(10.0)
+#: Columns of the per-condition table (viscous.stagnation_kernel.condition_table).
+(MACH, TEMPERATURE, PRESSURE, LEAD, LENGTH, NOSE_R2, STAG_H, STAG_WALL, STAG_T0, STAG_P0,
+ SCALE, HALF, E, M2M1, THETA_MAX, S_LO, S_HI, SX, SY, SZ, S2, DX, DY, DZ) = range(24)
+N_CONDITION = 24
+#: Entries of `scalars`: gamma, R, Sutherland beta and S, recovery factors laminar and
+#: turbulent, c_h = Pr^(-2/3) gamma R / (gamma - 1), transition Re, eps sigma, the fixed
+#: wall temperature (NaN: radiative equilibrium).
+N_SCALARS = 10
+#: Columns of the output of `face_block`: force (3), moment (3), max flux, max wall.
+N_OUT = 8
 
 
-@njit(error_model="numpy")
-def _weak_root(tan_theta, scale, half, e):
-    """W = 2 cot(beta) / sqrt(M^2 - 1) of the weak shock (oblique_shock._weak_root)."""
-    sig = tan_theta * scale
-    s2 = sig * sig
-    out = (s2 + half) * sig
-    s2 = s2 + _THIRD
-    r = math.sqrt(s2)
-    out = min(out / (r * s2), 1.0)
-    out = r * math.cos(math.acos(out) * _THIRD)        # r cos(acos(-z) / 3)
-    out = (out + out) + sig
-    inv = 1.0 / out
-    p = sig * e * inv
-    total = (p + 1.0) * inv
+@njit(inline="always", error_model="numpy")
+def weak_w(s, scale, half, e):
+    """
+    W = 2 cot(beta) / sqrt(M^2 - 1) of the weak shock at sin theta = s in [0, 1).
+
+    oblique_shock._weak_root's steps multiplied through by q = cos theta, as
+    methods.kernels.tangent_wedge._attached_cp: s = 0 gives the Mach wave, W = 2.
+    """
+    a = scale * s
+    q2 = 1.0 - s * s
+    q = math.sqrt(q2)
+    a2 = a * a
+    big_r2 = a2 + q2 * _THIRD
+    big_r = math.sqrt(big_r2)
+    x = min(a * (a2 + half * q2) / (big_r * big_r2), 1.0)
+    inv = 1.0 / (2.0 * big_r * cos_third(x) + a)
+    p = e * a * inv
+    total = (p + 1.0) * q * inv
     return total + math.sqrt(max(total * total - p * 4.0, 0.0))
 
 
-@njit(error_model="numpy")
-def _viscosity(t, beta, s):
-    """Sutherland's law (reference_temperature.viscosity)."""
-    return beta * t * math.sqrt(t) / (t + s)
+@njit(inline="always", error_model="numpy")
+def _attached(s, k):
+    """
+    p_e/p_inf, T_e/T_inf and M_e behind the weak shock at sin theta = s (edge_state).
+
+    k: the condition's constants (`_edge_constants`).  s <= 0 (leeward) is the Mach wave:
+    ratios 1 and M_e = M to rounding, as the numpy path.
+    """
+    m, g, scale, half, e, m2m1, s_hi, four_m2, k_p, gm1, gp1, cp_term, p_scale, t0_t, expo = k
+    w = weak_w(min(max(s, 0.0), s_hi), scale, half, e)
+    mn2 = four_m2 / (w * w * m2m1 + 4.0)
+    ratio_p = (mn2 - 1.0) * k_p + 1.0
+    t2 = gm1 * mn2 + 2.0
+    mach2 = (2.0 * g) * mn2 - gm1
+    numerator = gp1 * gp1 * m * m * mn2 - 4.0 * (mn2 - 1.0) * (g * mn2 + 1.0)
+    return (ratio_p, t2 * ratio_p / (gp1 * mn2),
+            math.sqrt(max(numerator / (mach2 * t2), 0.0)))
 
 
-@njit(error_model="numpy")
+@njit(inline="always", error_model="numpy")
+def _edge(s, attached, k):
+    """`_attached`, or where not `attached` the modified Newtonian state (edge_state)."""
+    att_p, att_t, att_m = _attached(s, k)
+    cp_term, p_scale, t0_t, expo, gm1 = k[11], k[12], k[13], k[14], k[9]
+    det_p = 1.0 + cp_term * (s * s)
+    det_t = t0_t * exp_neg(log_pos(det_p * p_scale) * expo)
+    det_m = math.sqrt(max(2.0 / gm1 * (t0_t / det_t - 1.0), 0.0))
+    if attached:
+        return att_p, att_t, att_m
+    return det_p, det_t, det_m
+
+
+@njit(inline="always", error_model="numpy")
+def _edge_constants(cond, g):
+    """The constants of `_edge` from one row of the condition table."""
+    m, t_inf, p_inf = cond[MACH], cond[TEMPERATURE], cond[PRESSURE]
+    t0, p0 = cond[STAG_T0], cond[STAG_P0]
+    gm1, gp1 = g - 1.0, g + 1.0
+    cp_max = 2.0 * (p0 / p_inf - 1.0) / (g * m * m)
+    return (m, g, cond[SCALE], cond[HALF], cond[E], cond[M2M1], cond[S_HI], 4.0 * m * m,
+            2.0 * g / gp1, gm1, gp1, 0.5 * g * m * m * cp_max, p_inf / p0, t0 / t_inf,
+            gm1 / g)
+
+
+@njit(inline="always", error_model="numpy")
 def _g_series(k, phi):
     """stagnation._g_series of one angle."""
-    y = (k * phi) ** 2
+    y = (k * phi) * (k * phi)
     total = 0.0
-    for q in range(len(G_SERIES) - 1, -1, -1):
+    for q in range(len(G_SERIES) - 1, -1, -1):  # unrolled (constant trip count)
         total = total * y + G_SERIES[q]
     return 2.0 / (k * k) * y * y * total
 
 
-@njit(error_model="numpy")
-def _lees(phi, sin_p, cos_p, mach, gamma):
-    """Lees' q/q_s (stagnation.lees_distribution)."""
-    if phi < 1e-3:
-        return 1.0
-    inv = 1.0 / (gamma * mach ** 2)
+@njit(inline="always", error_model="numpy")
+def _lees(phi, sin_p, cos_p, inv):
+    """
+    Lees' q/q_s (stagnation.lees_distribution), both forms of D computed, one selected.
+
+    inv = 1 / (gamma M^2).
+    """
     sin2 = 2.0 * sin_p * cos_p
     one_minus_cos2 = 2.0 * sin_p * sin_p
     sin4 = 2.0 * sin2 * (1.0 - one_minus_cos2)
     one_minus_cos4 = 2.0 * sin2 * sin2
-    if phi < SERIES_PHI:
-        d = (1.0 - inv) * _g_series(4.0, phi) + 4.0 * inv * _g_series(2.0, phi)
-    else:
-        p2 = phi * phi
-        d = ((1.0 - inv) * (p2 - 0.5 * phi * sin4 + 0.125 * one_minus_cos4)
-             + 4.0 * inv * (p2 - phi * sin2 + 0.5 * one_minus_cos2))
+    p2 = phi * phi
+    closed = ((1.0 - inv) * (p2 - 0.5 * phi * sin4 + 0.125 * one_minus_cos4)
+              + 4.0 * inv * (p2 - phi * sin2 + 0.5 * one_minus_cos2))
+    series = (1.0 - inv) * _g_series(4.0, phi) + 4.0 * inv * _g_series(2.0, phi)
+    d = series if phi < SERIES_PHI else closed
     ratio = 2.0 * phi * sin_p * ((1.0 - inv) * cos_p * cos_p + inv) / math.sqrt(d)
-    return min(max(ratio, 0.0), 1.0)
+    ratio = min(max(ratio, 0.0), 1.0)
+    return 1.0 if phi < 1e-3 else ratio
 
 
-@njit(error_model="numpy")
-def _plate(base, pressure, velocity, wall, x, turbulent, r_air, beta, s, c_h):
-    """Shear and H of reference_temperature.plate_at_wall."""
+@njit(inline="always", error_model="numpy")
+def _plate(base, rho_u_t, re_t, velocity, wall, turbulent, s_k, c_h):
+    """
+    Shear and H of reference_temperature.plate_at_wall (both laws computed, one selected).
+
+    The same quantities with fewer divisions: rho* u = rho_u_t / T*, rho_u_t = p u / R, and
+    Re* = rho* u x / mu* = re_t (T* + S) / (T*^2 sqrt(T*)), re_t = p u x / (R beta).
+    """
     t_star = base + 0.5 * wall
-    mass_flux = pressure / (r_air * t_star) * velocity
-    reynolds = max(mass_flux * x / _viscosity(t_star, beta, s), 1.0e-30)
-    if turbulent:
-        half_cf = 0.370 * max(math.log10(reynolds), 1.0) ** -2.584
-    else:
-        half_cf = 0.664 / math.sqrt(reynolds)
-    half_cf = half_cf * 0.5 * mass_flux
+    mass_flux = rho_u_t / t_star
+    reynolds = max(re_t * (t_star + s_k) / (t_star * t_star * math.sqrt(t_star)), 1.0e-30)
+    laminar = 0.664 / math.sqrt(reynolds)
+    log_re = max(log_pos(reynolds) * _INV_LN10, 1.0)
+    turb = 0.370 * exp_neg(log_pos(log_re) * -2.584)
+    half_cf = (turb if turbulent else laminar) * 0.5 * mass_flux
     return half_cf * velocity, half_cf * c_h
 
 
-@njit(error_model="numpy")
-def _radiative(h, t_d, es, steps, t, t3):
-    """wall_temperature.radiative_equilibrium of arrays h, t_d into t (t3: scratch)."""
-    n = h.shape[0]
-    for q in range(n):
-        t[q] = min(t_d[q], math.sqrt(math.sqrt(h[q] * t_d[q] / es)))
-    for _ in range(steps):  # steps outside: the face loop is branch-free (vectorized)
-        for q in range(n):
-            t3[q] = t[q] * t[q] * t[q]
-            num = (t[q] - t_d[q]) * h[q] + es * t3[q] * t[q]
-            t[q] = t[q] - num / (t3[q] * (4.0 * es) + h[q])
-    for q in range(n):
-        t[q] = min(max(t[q], 0.0), t_d[q])
+@njit(inline="always", error_model="numpy")
+def _radiative(h, t_d, es):
+    """wall_temperature.radiative_equilibrium of one face (NEWTON_STEPS steps, unrolled)."""
+    t = min(t_d, math.sqrt(math.sqrt(h * t_d / es)))
+    for _ in range(NEWTON_STEPS):
+        t3 = t * t * t
+        num = (t - t_d) * h + es * t3 * t
+        t = t - num / (t3 * (4.0 * es) + h)
+    return min(max(t, 0.0), t_d)
 
 
 @njit(error_model="numpy")
-def block_sums(cond, f0, f1, sin_theta, centroids, areas, n_area, r_area, r_cross_n, c2,
-               scalars, out):
+def face_block(table, sin_theta, faces, sc, out):
     """
-    Friction sums and heating maxima of conditions x faces f0:f1 into `out` (c, N_OUT).
+    Friction force and moment and heating maxima of conditions x faces (module docstring).
 
-    cond (c, N_CONDITION) float; sin_theta (c, f1 - f0) float, clipped to [-1, 1] (the numpy
-    path's matrix product, so that both carry the same rounding into Lees' ratio, whose D
-    cancels as phi -> 0); centroids, n_area, r_area, r_cross_n (F, 3);
-    areas, c2 = |c|^2 (F,); scalars: gamma, R, Sutherland beta and S, Prandtl^(1/2) and
-    ^(1/3), c_h = Pr^(-2/3) gamma R / (gamma - 1), transition Re, emissivity sigma, fixed
-    wall temperature (NaN: radiative), outer passes, Newton steps.
+    table (c, N_CONDITION); sin_theta (c, f) clipped to [-1, 1] (the numpy path's matrix
+    product, so that both carry the same rounding into Lees' ratio); faces (14, f), the
+    block's faces by row: centroid x, y, z, |c|^2, A, n A (3), (c - r_ref) A (3),
+    (c - r_ref) x n A (3) (each row contiguous: the loops index them by position only, so
+    that the compiler vectorizes them); sc (N_SCALARS,).  out (c, N_OUT): the parts of
+    loads.weight_sums, force (3) and moment (3), then the largest heat flux and wall
+    temperature (NaN propagates, as np.max).
     """
-    g, r_air, beta_s, s_s = scalars[0], scalars[1], scalars[2], scalars[3]
-    r_lam, r_turb, c_h, re_tr = scalars[4], scalars[5], scalars[6], scalars[7]
-    es, fixed = scalars[8], scalars[9]
-    passes, steps = int(scalars[10]), int(scalars[11])
-    gm1, gp1 = g - 1.0, g + 1.0
-    k_p = 2.0 * g / gp1
-    half_pi = 0.5 * np.pi
-    n = f1 - f0
-    scratch = np.empty((9, n))
-    base_, pres_, vel_, x_, drive_ = scratch[0], scratch[1], scratch[2], scratch[3], scratch[4]
-    nose_h_, wall_, h_, t3_ = scratch[5], scratch[6], scratch[7], scratch[8]
-    turb_, nose_ = np.empty(n, dtype=np.bool_), np.empty(n, dtype=np.bool_)
-    for i in range(cond.shape[0]):
-        m, t_inf, p_inf = cond[i, MACH], cond[i, TEMPERATURE], cond[i, PRESSURE]
-        dx, dy, dz = cond[i, DX], cond[i, DY], cond[i, DZ]
-        sx, sy, sz = 2.0 * cond[i, SX], 2.0 * cond[i, SY], 2.0 * cond[i, SZ]
-        s2 = cond[i, SX] ** 2 + cond[i, SY] ** 2 + cond[i, SZ] ** 2
-        nose_r2 = (half_pi * cond[i, RADIUS]) ** 2
-        t0, p0 = cond[i, STAG_T0], cond[i, STAG_P0]
-        four_m2 = 4.0 * m * m
-        sin_max = math.sin(cond[i, THETA_MAX])
-        sin_lo, sin_hi = sin_max * (1.0 - 1e-9), sin_max * (1.0 + 1e-9)
-        for q in range(n):
-            j = f0 + q
-            sin_t = sin_theta[i, q]
-            cos_t = math.sqrt(1.0 - sin_t * sin_t)
-            windward = sin_t > 0.0
-            if windward:
-                if sin_t <= sin_lo:
-                    attached = True
-                elif sin_t > sin_hi:
-                    attached = False
-                else:  # within 1e-9 of sin(theta_max): asin decides, as the numpy path
-                    attached = math.asin(min(sin_t, 1.0)) <= cond[i, THETA_MAX]
-            else:  # the Mach wave: ratios 1, M_e = M (numpy: the same to rounding)
-                attached = True
-                ratio_p = ratio_t = 1.0
-                edge_mach = m
-            if windward and attached:
-                # tan(asin s) = s / sqrt(1 - s^2) = s / cos theta
-                w = _weak_root(sin_t / cos_t, cond[i, SCALE], cond[i, HALF], cond[i, E])
-                mn2 = four_m2 / (w * w * cond[i, M2M1] + 4.0)
-                ratio_p = (mn2 - 1.0) * k_p + 1.0
-                t2 = gm1 * mn2 + 2.0
-                mach2 = (2.0 * g) * mn2 - gm1
-                ratio_t = t2 * ratio_p / (gp1 * mn2)
-                numerator = gp1 * gp1 * m * m * mn2 - 4.0 * (mn2 - 1.0) * (g * mn2 + 1.0)
-                edge_mach = math.sqrt(max(numerator / (mach2 * t2), 0.0))
-            elif windward:
-                cp_max = 2.0 * (p0 / p_inf - 1.0) / (g * m * m)
-                ratio_p = 1.0 + 0.5 * g * m * m * cp_max * (sin_t * sin_t)
-                ratio_t = t0 / t_inf * (ratio_p * p_inf / p0) ** (gm1 / g)
-                edge_mach = math.sqrt(max(2.0 / gm1 * (t0 / (t_inf * ratio_t) - 1.0), 0.0))
-            pressure = p_inf * ratio_p
-            temperature = t_inf * ratio_t
-            velocity = edge_mach * math.sqrt(g * r_air * temperature)
-            density = pressure / (r_air * temperature)
-            cx, cy, cz = centroids[j, 0], centroids[j, 1], centroids[j, 2]
-            along = (cond[i, LEAD] - (dx * cx + dy * cy + dz * cz)) / max(cos_t, 0.1)
-            x = max(along, 1.0e-3 * cond[i, LENGTH])
-            turbulent = (density * velocity * x / _viscosity(temperature, beta_s, s_s)
-                         > re_tr)
-            nose = windward and (c2[j] - (sx * cx + sy * cy + sz * cz) + s2 < nose_r2)
-            recovery = temperature * (1.0 + (r_turb if turbulent else r_lam) * 0.5 * gm1
-                                      * edge_mach * edge_mach)
-            base = 0.28 * temperature + 0.22 * recovery
-            drive = recovery
-            nose_h = 0.0
-            if nose:
-                drive = t0
-                nose_h = _lees(math.acos(sin_t), cos_t, sin_t, m, g) * cond[i, STAG_H]
-            base_[q], pres_[q], vel_[q], x_[q], turb_[q] = base, pressure, velocity, x, turbulent
-            drive_[q], nose_[q], nose_h_[q] = drive, nose, nose_h
-            wall_[q] = min(cond[i, STAG_WALL], recovery)
-        if fixed == fixed:  # a given wall temperature
-            wall_[:] = fixed
+    g, r_air, beta_s, s_k = sc[0], sc[1], sc[2], sc[3]
+    r_lam, r_turb, c_h, re_tr, es, fixed = sc[4], sc[5], sc[6], sc[7], sc[8], sc[9]
+    given = fixed == fixed  # a wall temperature (NaN: radiative equilibrium)
+    gm1 = g - 1.0
+    n = sin_theta.shape[1]
+    cx, cy, cz, c2 = faces[0], faces[1], faces[2], faces[3]
+    pe, te, me = np.empty(n), np.empty(n), np.empty(n)
+    flux_, wall_, w_, ws_ = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    nose_, nose_h_, nose_s = np.empty(n), np.empty(n), np.empty(n)
+    nose_list = np.empty(n, dtype=np.int64)
+    sums = np.empty(10)
+    for i in range(table.shape[0]):
+        cond = table[i]
+        s_lo, s_hi, t_max = cond[S_LO], cond[S_HI], cond[THETA_MAX]
+        srow = sin_theta[i]
+        k = _edge_constants(cond, g)
+        m = cond[MACH]
+        sx, sy, sz = 2.0 * cond[SX], 2.0 * cond[SY], 2.0 * cond[SZ]
+        nose_r2, s2, stag_h = cond[NOSE_R2], cond[S2], cond[STAG_H]
+        edges = 0
+        top = -1.0
+        for q in range(n):  # the nose region (vectorized)
+            s = srow[q]
+            top = max(top, s)
+            edges += (s >= s_lo) & (s <= s_hi)
+            distance2 = c2[q] - (sx * cx[q] + sy * cy[q] + sz * cz[q]) + s2
+            nose_[q] = 1.0 if (s > 0.0) & (distance2 < nose_r2) else 0.0
+        if top <= s_hi:  # no face beyond detachment: the weak shock alone (vectorized)
+            for q in range(n):
+                pe[q], te[q], me[q] = _attached(srow[q], k)
         else:
-            for _ in range(passes):  # coefficients at the wall -> radiative-equilibrium wall
-                for q in range(n):
-                    h_[q] = nose_h_[q] if nose_[q] else _plate(
-                        base_[q], pres_[q], vel_[q], wall_[q], x_[q], turb_[q], r_air, beta_s,
-                        s_s, c_h)[1]
-                _radiative(h_, drive_, es, steps, wall_, t3_)
-        acc = np.zeros(N_OUT)
-        acc[10] = -np.inf
-        acc[11] = -np.inf
+            for q in range(n):  # both states, one selected (vectorized)
+                s = srow[q]
+                pe[q], te[q], me[q] = _edge(s, s <= s_hi, k)
+        if edges:  # within 1e-9 of sin(theta_max): asin decides, as the numpy path
+            for q in range(n):
+                s = srow[q]
+                if s >= s_lo and s <= s_hi:
+                    ratio_p, ratio_t, edge_m = _edge(s, math.asin(s) <= t_max, k)
+                    pe[q], te[q], me[q] = ratio_p, ratio_t, edge_m
+        n_nose = 0
+        for q in range(n):  # gather the nose faces (store always, advance on a nose face)
+            nose_list[n_nose] = q
+            nose_s[n_nose] = srow[q]
+            n_nose += nose_[q] != 0.0
+            nose_h_[q] = 0.0
+        inv = 1.0 / (g * m * m)
+        for u in range(n_nose):  # Lees' distribution on the nose faces (vectorized)
+            s = nose_s[u]
+            cos_t = math.sqrt(1.0 - s * s)
+            nose_s[u] = _lees(atan2_pos(cos_t, s), cos_t, s, inv) * stag_h
+        for u in range(n_nose):  # scatter
+            nose_h_[nose_list[u]] = nose_s[u]
+        t_inf, p_inf = cond[TEMPERATURE], cond[PRESSURE]
+        dx, dy, dz = cond[DX], cond[DY], cond[DZ]
+        lead, floor = cond[LEAD], 1.0e-3 * cond[LENGTH]
+        stag_wall, t0 = cond[STAG_WALL], cond[STAG_T0]
+        for q in range(n):  # everything else (vectorized)
+            s = srow[q]
+            cos_t = math.sqrt(1.0 - s * s)
+            temperature = t_inf * te[q]
+            edge_m = me[q]
+            velocity = edge_m * math.sqrt(g * r_air * temperature)
+            rho_u_t = p_inf * pe[q] * velocity / r_air
+            x = max((lead - (dx * cx[q] + dy * cy[q] + dz * cz[q])) / max(cos_t, 0.1), floor)
+            re_t = rho_u_t * x / beta_s
+            # Re_e = rho_e u_e x / mu_e, as re_t (T + S) / (T^2 sqrt(T)) (_plate)
+            turbulent = (re_t * (temperature + s_k)
+                         > re_tr * (temperature * temperature * math.sqrt(temperature)))
+            recovery = temperature * (1.0 + (r_turb if turbulent else r_lam) * 0.5 * gm1
+                                      * edge_m * edge_m)
+            base = 0.28 * temperature + 0.22 * recovery
+            nose = nose_[q] != 0.0
+            nose_h = nose_h_[q]
+            drive = t0 if nose else recovery
+            # a given wall temperature, or OUTER_PASSES of (coefficients at the wall) ->
+            # radiative-equilibrium wall (computed either way: no branch in the loop)
+            wall = fixed if given else min(stag_wall, recovery)
+            for _ in range(OUTER_PASSES):
+                h = _plate(base, rho_u_t, re_t, velocity, wall, turbulent, s_k, c_h)[1]
+                radiative = _radiative(nose_h if nose else h, drive, es)
+                wall = fixed if given else radiative
+            shear, h = _plate(base, rho_u_t, re_t, velocity, wall, turbulent, s_k, c_h)
+            flux_[q] = (nose_h if nose else h) * (drive - wall)
+            wall_[q] = wall
+            w = shear / max(cos_t, 1e-9) if cos_t > 1e-9 else 0.0
+            w_[q] = w
+            ws_[q] = w * s
+        _weighted_sums(w_, ws_, faces, sums)
+        row = out[i]
+        # force d sum(w A) - sum(w s n A); moment (sum w r A) x d - sum(w s r x n A)
+        row[0], row[1], row[2] = (dx * sums[0] - sums[1], dy * sums[0] - sums[2],
+                                  dz * sums[0] - sums[3])
+        row[3] = sums[5] * dz - sums[6] * dy - sums[7]
+        row[4] = sums[6] * dx - sums[4] * dz - sums[8]
+        row[5] = sums[4] * dy - sums[5] * dx - sums[9]
+        row[6] = np.max(flux_)
+        row[7] = np.max(wall_)
+
+
+@njit(error_model="numpy", fastmath={"reassoc", "nsz"})
+def _weighted_sums(w, ws, faces, sums):
+    """Sums w A, ws n A (3), w r A (3), ws r x n A (3) of a block (reassociated: vectorized)."""
+    n = w.shape[0]
+    for k in range(10):
+        total = 0.0
+        values = w if k == 0 or 4 <= k <= 6 else ws
         for q in range(n):
-            j = f0 + q
-            wall = wall_[q]
-            shear, h = _plate(base_[q], pres_[q], vel_[q], wall, x_[q], turb_[q], r_air, beta_s,
-                              s_s, c_h)
-            if nose_[q]:
-                h = nose_h_[q]
-            flux = h * (drive_[q] - wall)
-            sin_t = sin_theta[i, q]
-            cos_t = math.sqrt(1.0 - sin_t * sin_t)
-            wt = shear / max(cos_t, 1e-9) if cos_t > 1e-9 else 0.0
-            ws = wt * sin_t
-            acc[0] += wt * areas[j]
-            for k in range(3):
-                acc[1 + k] += ws * n_area[j, k]
-                acc[4 + k] += wt * r_area[j, k]
-                acc[7 + k] += ws * r_cross_n[j, k]
-            if acc[10] == acc[10] and not flux <= acc[10]:   # NaN propagates, as np.max
-                acc[10] = flux
-            if acc[11] == acc[11] and not wall <= acc[11]:
-                acc[11] = wall
-        for k in range(N_OUT):
-            out[i, k] = acc[k]
+            total += values[q] * faces[4 + k, q]
+        sums[k] = total
 
 
 def warm():
-    """Compile `block_sums` (or load it from numba's disk cache) on an empty block."""
-    block_sums(np.zeros((0, N_CONDITION)), 0, 0, np.zeros((0, 0)), np.zeros((0, 3)),
-               np.zeros(0), np.zeros((0, 3)), np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0),
-               np.zeros(12), np.zeros((0, N_OUT)))
+    """Compile `face_block` (or load it from numba's disk cache) on an empty block."""
+    face_block(np.zeros((0, N_CONDITION)), np.zeros((0, 1)), np.zeros((14, 1)),
+               np.zeros(N_SCALARS), np.zeros((0, N_OUT)))

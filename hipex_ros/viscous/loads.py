@@ -31,15 +31,8 @@ from hipex_ros.viscous.edge_state import edge_state, EdgeState, stagnation_state
 from hipex_ros.viscous.reference_temperature import (plate_at_wall, recovery_factor,
                                                      recovery_temperature,
                                                      reference_temperature, viscosity)
-from hipex_ros.viscous.wall_temperature import radiative_equilibrium
+from hipex_ros.viscous.wall_temperature import OUTER_PASSES, radiative_equilibrium
 
-#: Passes of (shear, flux) -> radiative-equilibrium wall temperature -> (shear, flux): the
-#: coefficients depend on T_w only through T* (weakly).  One pass from the stagnation-wall
-#: guess is within 1.6 % of the converged wall temperature, 1.1 % of the largest face flux and
-#: 0.2 % of CD_viscous on the bundled vehicle at 2-7 km/s near q = 60 kPa (the conditions of
-#: benchmarks/bench_viscous.py; Apollo: 0.2 % of CD_viscous, its heat shield is all nose
-#: region); two passes within 0.08 %.
-OUTER_PASSES = 1
 #: Passes of the stagnation point's own wall (C values only: cheap; Fay-Riddell's H varies as
 #: (rho_w mu_w)^0.1: four passes leave 1e-6 of the radiative balance).
 STAGNATION_PASSES = 4
@@ -107,17 +100,33 @@ def _stagnation_point(settings, t0, h_s_of_wall):
     return wall, h_s * (t0 - wall), h_s
 
 
-def prepare(mesh, conditions, direction, settings, gamma):
-    """Per-condition quantities of `face_values` (C rows) and the stagnation heating (C,)."""
+def condition_geometry(mesh, direction, settings):
+    """
+    Per condition: upstream-most vertex projection, body length, stagnation face, nose radius.
+
+    lead, length (C,) m (geometry.leading_offsets of the convex hull), stagnation face (C,)
+    int (the face most normal to the flow, the first of ties) and R_n (C,) m (given, or
+    geometry.nose_radius); shared by the numpy and the compiled path.
+    """
     hull = mesh._cache.get("hull_vertices")
     if hull is None:
         hull = mesh._cache["hull_vertices"] = geometry.hull_vertices(mesh.vertices)
     lead, length = geometry.leading_offsets(hull, direction)
-    stag_face = np.empty(direction.shape[0], dtype=np.int64)
-    for rows in geometry._blocks(direction.shape[0], mesh.n_faces):
-        stag_face[rows] = (direction[rows] @ mesh.normals.T).argmax(axis=1)
+    if direction.shape[0] * mesh.n_faces <= geometry.BLOCK:  # one block (the live case)
+        stag_face = (direction @ mesh.normals.T).argmax(axis=1)
+    else:
+        stag_face = np.empty(direction.shape[0], dtype=np.int64)
+        for rows in geometry._blocks(direction.shape[0], mesh.n_faces):
+            stag_face[rows] = (direction[rows] @ mesh.normals.T).argmax(axis=1)
     radius = (geometry.nose_radius(mesh, stag_face) if settings.nose_radius_m is None
               else np.full(direction.shape[0], float(settings.nose_radius_m)))
+    return lead, length, stag_face, radius
+
+
+def prepare(mesh, conditions, direction, settings, gamma, condition_geometry_=None):
+    """Per-condition quantities of `face_values` (C rows) and the stagnation heating (C,)."""
+    lead, length, stag_face, radius = (condition_geometry(mesh, direction, settings)
+                                       if condition_geometry_ is None else condition_geometry_)
     mach, temperature, pressure = (conditions.mach, conditions.temperature_k,
                                    conditions.pressure_pa)
     density, velocity = conditions.density_kgm3, conditions.velocity_mps
@@ -226,18 +235,27 @@ def _face_geometry(mesh, moment_ref_m):
     return value
 
 
+def weight_sums(mesh, faces, d, w, ws, face_geometry):
+    """
+    Friction force and moment parts of a block from the weights w = tau / cos theta (c, f).
+
+    d sum(w A) - sum(w sin theta n A) and (sum w A r) x d - sum(w sin theta r x n A), the
+    module docstring's matrix products (the caller subtracts them: the shear acts along -t).
+    """
+    n_area, r_area, r_cross_n = face_geometry
+    return (d * (w @ mesh.areas[faces])[:, None] - ws @ n_area[faces],
+            np.cross(w @ r_area[faces], d) - ws @ r_cross_n[faces])
+
+
 def _numpy_block(mesh, cond, direction, settings, gamma, face_geometry, bounds):
     """One block of conditions x faces, numpy: rows, force, moment, max flux, max wall."""
-    n_area, r_area, r_cross_n = face_geometry
     rows, faces = bounds
     part = _Condition(*(f[rows] if not isinstance(f, EdgeState)
                         else EdgeState(*(g[rows] for g in f)) for f in cond))
     d = direction[rows]
     shear, flux, wall, _, sin_t, cos_t = face_values(mesh, faces, d, part, settings, gamma)
     w = np.where(cos_t > 1e-9, shear / np.maximum(cos_t, 1e-9), 0.0)  # tau / cos theta
-    ws = w * sin_t
-    return (rows, d * (w @ mesh.areas[faces])[:, None] - ws @ n_area[faces],
-            np.cross(w @ r_area[faces], d) - ws @ r_cross_n[faces], flux.max(axis=1),
+    return (rows, *weight_sums(mesh, faces, d, w, w * sin_t, face_geometry), flux.max(axis=1),
             wall.max(axis=1))
 
 
@@ -277,8 +295,8 @@ def viscous_sums(mesh, conditions, direction, settings, moment_ref_m, gamma=1.4,
 
     """
     n_cond, n_face = direction.shape[0], mesh.n_faces
-    cond, q_s = prepare(mesh, conditions, direction, settings, gamma)
-    n_area, r_area, r_cross_n = _face_geometry(mesh, moment_ref_m)
+    geometry_ = condition_geometry(mesh, direction, settings)
+    face_geometry = _face_geometry(mesh, moment_ref_m)
     kernels = compiled_path.kernel_module(settings, n_cond * n_face, compiled)
     if kernels is not None:  # smaller blocks: a single condition on a large mesh uses threads
         block_elements = min(block_elements, compiled_path.BLOCK_ELEMENTS)
@@ -288,18 +306,21 @@ def viscous_sums(mesh, conditions, direction, settings, moment_ref_m, gamma=1.4,
               for c0 in range(0, n_cond, cond_step) for f0 in range(0, n_face, face_step)]
 
     if kernels is not None:
-        block = compiled_path.block_function(kernels, mesh, cond, direction, settings, gamma,
-                                             (n_area, r_area, r_cross_n))
+        block, q_s = compiled_path.block_function(kernels, mesh, conditions, direction,
+                                                  settings, gamma, geometry_, face_geometry)
     else:
+        cond, q_s = prepare(mesh, conditions, direction, settings, gamma, geometry_)
         block = functools.partial(_numpy_block, mesh, cond, direction, settings, gamma,
-                                  (n_area, r_area, r_cross_n))
+                                  face_geometry)
 
+    if len(blocks) == 1:  # one block (the live case): its results are the sums
+        _, part_force, part_moment, part_q, part_t = block(blocks[0])
+        return ViscousSums(-part_force, -part_moment, q_s, part_q, part_t)
     force = np.zeros((n_cond, 3))
     moment = np.zeros((n_cond, 3))
     max_q = np.full(n_cond, -np.inf)
     max_t = np.full(n_cond, -np.inf)
-    for rows, part_force, part_moment, part_q, part_t in (
-            map(block, blocks) if len(blocks) == 1 else map_func(block, blocks)):
+    for rows, part_force, part_moment, part_q, part_t in map_func(block, blocks):
         force[rows] -= part_force      # the shear acts downstream, along -t
         moment[rows] -= part_moment
         np.maximum(max_q[rows], part_q, out=max_q[rows])

@@ -18,6 +18,13 @@ STEFAN_BOLTZMANN = 5.670374419e-8
 #: root (relative error e0 <= 0.19) and f''/(2 f') <= 1.5/T, so e_{n+1} <= 1.5 e_n^2:
 #: 0.054, 0.0044, 2.9e-5, 1.3e-9, then rounding after 5 steps.
 NEWTON_STEPS = 5
+#: Passes of a face's (shear, flux) -> radiative-equilibrium wall -> (shear, flux): the
+#: coefficients depend on T_w only through T* (weakly).  One pass from the stagnation-wall
+#: guess is within 1.6 % of the converged wall temperature, 1.1 % of the largest face flux and
+#: 0.2 % of CD_viscous on the bundled vehicle at 2-7 km/s near q = 60 kPa (the conditions of
+#: benchmarks/bench_viscous.py; Apollo: 0.2 % of CD_viscous, its heat shield is all nose
+#: region); two passes within 0.08 %.
+OUTER_PASSES = 1
 
 
 def radiative_equilibrium_temperature(heat_flux_wm2, emissivity=0.85):
