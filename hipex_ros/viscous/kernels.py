@@ -31,6 +31,7 @@ import math
 import numpy as np
 
 from hipex_ros.methods.kernels import njit
+from hipex_ros.methods.kernels.distinct import njit_distinct
 from hipex_ros.methods.kernels.tangent_wedge import cos_third
 from hipex_ros.methods.kernels.vector_math import atan2_pos, exp_neg, log_pos
 from hipex_ros.viscous.stagnation import G_SERIES, SERIES_PHI
@@ -175,6 +176,59 @@ def _radiative(h, t_d, es):
     return min(max(t, 0.0), t_d)
 
 
+@njit_distinct(error_model="numpy")
+def _boundary_layer(srow, pe, te, me, cx, cy, cz, nose_, nose_h_, flux_, wall_, w_, ws_, cond,
+                    sc):
+    """
+    The boundary layer of one condition's faces: wall, heat flux and friction weights.
+
+    Reads sin theta, the edge ratios pe, te, me, the centroids, the nose flags and Lees'
+    conductances (n,); writes the flux, the wall temperature and the weights w, w sin theta
+    (n,).  Compiled with the array arguments marked distinct (methods.kernels.distinct), so
+    that the loop runs in SIMD lanes without run-time overlap checks.
+    """
+    g, r_air, beta_s, s_k = sc[0], sc[1], sc[2], sc[3]
+    r_lam, r_turb, c_h, re_tr, es, fixed = sc[4], sc[5], sc[6], sc[7], sc[8], sc[9]
+    given = fixed == fixed  # a wall temperature (NaN: radiative equilibrium)
+    gm1 = g - 1.0
+    n = srow.shape[0]
+    t_inf, p_inf = cond[TEMPERATURE], cond[PRESSURE]
+    dx, dy, dz = cond[DX], cond[DY], cond[DZ]
+    lead, floor = cond[LEAD], 1.0e-3 * cond[LENGTH]
+    stag_wall, t0 = cond[STAG_WALL], cond[STAG_T0]
+    for q in range(n):  # everything else (vectorized)
+        s = srow[q]
+        cos_t = math.sqrt(1.0 - s * s)
+        temperature = t_inf * te[q]
+        edge_m = me[q]
+        velocity = edge_m * math.sqrt(g * r_air * temperature)
+        rho_u_t = p_inf * pe[q] * velocity / r_air
+        x = max((lead - (dx * cx[q] + dy * cy[q] + dz * cz[q])) / max(cos_t, 0.1), floor)
+        re_t = rho_u_t * x / beta_s
+        # Re_e = rho_e u_e x / mu_e, as re_t (T + S) / (T^2 sqrt(T)) (_plate)
+        turbulent = (re_t * (temperature + s_k)
+                     > re_tr * (temperature * temperature * math.sqrt(temperature)))
+        recovery = temperature * (1.0 + (r_turb if turbulent else r_lam) * 0.5 * gm1
+                                  * edge_m * edge_m)
+        base = 0.28 * temperature + 0.22 * recovery
+        nose = nose_[q] != 0.0
+        nose_h = nose_h_[q]
+        drive = t0 if nose else recovery
+        # a given wall temperature, or OUTER_PASSES of (coefficients at the wall) ->
+        # radiative-equilibrium wall (computed either way: no branch in the loop)
+        wall = fixed if given else min(stag_wall, recovery)
+        for _ in range(OUTER_PASSES):
+            h = _plate(base, rho_u_t, re_t, velocity, wall, turbulent, s_k, c_h)[1]
+            radiative = _radiative(nose_h if nose else h, drive, es)
+            wall = fixed if given else radiative
+        shear, h = _plate(base, rho_u_t, re_t, velocity, wall, turbulent, s_k, c_h)
+        flux_[q] = (nose_h if nose else h) * (drive - wall)
+        wall_[q] = wall
+        w = shear / max(cos_t, 1e-9) if cos_t > 1e-9 else 0.0
+        w_[q] = w
+        ws_[q] = w * s
+
+
 @njit(error_model="numpy")
 def face_block(table, sin_theta, faces, sc, out):
     """
@@ -188,10 +242,7 @@ def face_block(table, sin_theta, faces, sc, out):
     loads.weight_sums, force (3) and moment (3), then the largest heat flux and wall
     temperature (NaN propagates, as np.max).
     """
-    g, r_air, beta_s, s_k = sc[0], sc[1], sc[2], sc[3]
-    r_lam, r_turb, c_h, re_tr, es, fixed = sc[4], sc[5], sc[6], sc[7], sc[8], sc[9]
-    given = fixed == fixed  # a wall temperature (NaN: radiative equilibrium)
-    gm1 = g - 1.0
+    g = sc[0]
     n = sin_theta.shape[1]
     cx, cy, cz, c2 = faces[0], faces[1], faces[2], faces[3]
     pe, te, me = np.empty(n), np.empty(n), np.empty(n)
@@ -241,41 +292,9 @@ def face_block(table, sin_theta, faces, sc, out):
             nose_s[u] = _lees(atan2_pos(cos_t, s), cos_t, s, inv) * stag_h
         for u in range(n_nose):  # scatter
             nose_h_[nose_list[u]] = nose_s[u]
-        t_inf, p_inf = cond[TEMPERATURE], cond[PRESSURE]
+        _boundary_layer(srow, pe, te, me, cx, cy, cz, nose_, nose_h_, flux_, wall_, w_, ws_,
+                        cond, sc)
         dx, dy, dz = cond[DX], cond[DY], cond[DZ]
-        lead, floor = cond[LEAD], 1.0e-3 * cond[LENGTH]
-        stag_wall, t0 = cond[STAG_WALL], cond[STAG_T0]
-        for q in range(n):  # everything else (vectorized)
-            s = srow[q]
-            cos_t = math.sqrt(1.0 - s * s)
-            temperature = t_inf * te[q]
-            edge_m = me[q]
-            velocity = edge_m * math.sqrt(g * r_air * temperature)
-            rho_u_t = p_inf * pe[q] * velocity / r_air
-            x = max((lead - (dx * cx[q] + dy * cy[q] + dz * cz[q])) / max(cos_t, 0.1), floor)
-            re_t = rho_u_t * x / beta_s
-            # Re_e = rho_e u_e x / mu_e, as re_t (T + S) / (T^2 sqrt(T)) (_plate)
-            turbulent = (re_t * (temperature + s_k)
-                         > re_tr * (temperature * temperature * math.sqrt(temperature)))
-            recovery = temperature * (1.0 + (r_turb if turbulent else r_lam) * 0.5 * gm1
-                                      * edge_m * edge_m)
-            base = 0.28 * temperature + 0.22 * recovery
-            nose = nose_[q] != 0.0
-            nose_h = nose_h_[q]
-            drive = t0 if nose else recovery
-            # a given wall temperature, or OUTER_PASSES of (coefficients at the wall) ->
-            # radiative-equilibrium wall (computed either way: no branch in the loop)
-            wall = fixed if given else min(stag_wall, recovery)
-            for _ in range(OUTER_PASSES):
-                h = _plate(base, rho_u_t, re_t, velocity, wall, turbulent, s_k, c_h)[1]
-                radiative = _radiative(nose_h if nose else h, drive, es)
-                wall = fixed if given else radiative
-            shear, h = _plate(base, rho_u_t, re_t, velocity, wall, turbulent, s_k, c_h)
-            flux_[q] = (nose_h if nose else h) * (drive - wall)
-            wall_[q] = wall
-            w = shear / max(cos_t, 1e-9) if cos_t > 1e-9 else 0.0
-            w_[q] = w
-            ws_[q] = w * s
         _weighted_sums(w_, ws_, faces, sums)
         row = out[i]
         # force d sum(w A) - sum(w s n A); moment (sum w r A) x d - sum(w s r x n A)
