@@ -47,6 +47,11 @@ try:  # Ctrl-C while the console script imports all this: a clean stop, no trace
     from hipex_ros.wire import compat
 except KeyboardInterrupt:
     raise SystemExit(0) from None
+except ImportError as _exc:  # Ctrl-C while an extension (rclpy's) initializes: startup.py
+    from hipex_ros.ros.startup import interrupted
+    if interrupted(_exc):
+        raise SystemExit(0) from None
+    raise
 
 #: Rejection reasons always listed in diagnostics: the core's, then the node's own.
 KNOWN_REASONS = tuple(REASONS) + (

@@ -49,6 +49,11 @@ try:  # Ctrl-C while the console script imports all this: a clean stop, no trace
     from hipex_ros.sim.coupling import LoadExtrapolation
 except KeyboardInterrupt:
     raise SystemExit(0) from None
+except ImportError as _exc:  # Ctrl-C while an extension (rclpy's) initializes: startup.py
+    from hipex_ros.ros.startup import interrupted
+    if interrupted(_exc):
+        raise SystemExit(0) from None
+    raise
 
 STATUS = "jsbsim_node: simulation"
 #: The first stamp, 1 s: ROS takes time 0 for "no time yet" (/clock, use_sim_time).

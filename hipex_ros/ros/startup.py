@@ -24,6 +24,23 @@ class StartupError(Exception):
     """A command-line problem that ends the node before rclpy starts (one line, exit 2)."""
 
 
+def interrupted(exc: BaseException) -> bool:
+    """
+    Whether Ctrl-C caused `exc`: a KeyboardInterrupt in its chain of causes and contexts.
+
+    A SIGINT while a pybind11 extension initializes (rclpy's `_rclpy_pybind11`) comes back
+    as an ImportError raised from the KeyboardInterrupt, which rclpy's loader re-raises as
+    "... isn't present on the system": that is a Ctrl-C, not a broken install.
+    """
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return False
+
+
 def _one_line(exc):
     """Return the text of an exception on one line."""
     return " ".join(str(exc).split()) or type(exc).__name__
@@ -130,6 +147,10 @@ def main(argv=None, node_class=None, name="aero_node"):
         return _run(sys.argv if argv is None else argv, node_class, name)
     except KeyboardInterrupt:   # Ctrl-C while importing, starting or stopping
         return 0
+    except ImportError as exc:  # Ctrl-C while an extension module initializes
+        if interrupted(exc):
+            return 0
+        raise
 
 
 def _run(argv, node_class=None, name="aero_node"):
