@@ -176,7 +176,7 @@ def _radiative(h, t_d, es):
     return min(max(t, 0.0), t_d)
 
 
-@njit_distinct(error_model="numpy")
+@njit_distinct(error_model="numpy", fastmath={"contract"})
 def _boundary_layer(srow, pe, te, me, cx, cy, cz, nose_, nose_h_, flux_, wall_, w_, ws_, cond,
                     sc):
     """
@@ -229,7 +229,7 @@ def _boundary_layer(srow, pe, te, me, cx, cy, cz, nose_, nose_h_, flux_, wall_, 
         ws_[q] = w * s
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", fastmath={"contract"})
 def face_block(table, sin_theta, faces, sc, out):
     """
     Friction force and moment and heating maxima of conditions x faces (module docstring).
