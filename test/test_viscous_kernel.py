@@ -75,3 +75,43 @@ def test_one_stagnation_pass_of_a_wall_independent_conductance_is_the_four():
     got = loads._stagnation_point(ViscousSettings(), t0, lambda w: h_s)
     assert np.array_equal(got[0], wall)
     assert np.array_equal(got[1], h_s * (t0 - wall))
+
+
+@pytest.mark.parametrize("offset", [-1e-12, 0.0, 1e-12, -1e-6, 1e-6])
+def test_kernel_decides_detachment_at_theta_max_as_numpy(offset):
+    # A box whose lower face meets the flow at theta_max (NACA 1135 eq. 168) give or take
+    # `offset`: within 1e-9 of sin(theta_max) the kernel hands the decision to math.asin, so
+    # the face's edge state (weak shock or modified Newtonian) is numpy's.
+    from hipex_ros.gasdynamics import theta_max
+    import trimesh
+    box = trimesh.creation.box(extents=(2.0, 1.0, 0.2))
+    mesh = mesh_from_arrays(box.vertices, box.faces)
+    mach = np.array([6.0, 12.0, 25.0])
+    alpha = theta_max(mach)[0] + offset
+    conditions = flight_conditions(np.full(3, 30e3), mach=mach, alpha_rad=alpha)
+    reference = Reference(2.0, 2.0)
+    # Within 1e-6 of theta_max the weak root W = S + sqrt(S^2 - 4P) has S^2 - 4P -> 0: any
+    # formulation carries (rounding)/sqrt(theta_max - theta) there, 1e-10 at 1e-12 rad; the
+    # attached and detached edge states differ by about 25 % of CD_viscous.
+    rtol = 1e-12 if abs(offset) > 1e-7 else 1e-7
+    for settings in SETTINGS[:3]:
+        results = [evaluate(mesh, conditions, "tangent-wedge", reference, viscous=settings,
+                            compiled=flag) for flag in (False, True)]
+        for key in VISCOUS_KEYS:
+            np.testing.assert_allclose(results[1][key], results[0][key], rtol=rtol,
+                                       atol=1e-12 * np.abs(results[0][key]).max())
+        np.testing.assert_array_equal(results[0]["detached_faces"],
+                                      results[1]["detached_faces"])
+
+
+def test_kernel_agrees_on_laminar_turbulent_and_mixed_blocks(meshes):
+    # Transition Reynolds numbers that make every face laminar, every face turbulent, and a
+    # mixture; Apollo's heat shield is all nose region, the bundled vehicle's nose small.
+    conditions = _conditions(7, 6)
+    reference = Reference(1.0, 1.0)
+    for transition in (1e30, 1.0, 3e5):
+        settings = ViscousSettings(transition_reynolds=transition)
+        for mesh in meshes:
+            results = [evaluate(mesh, conditions, "tangent-wedge", reference, viscous=settings,
+                                compiled=flag) for flag in (False, True)]
+            _assert_agree(*results)

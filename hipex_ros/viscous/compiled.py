@@ -17,6 +17,7 @@ import numpy as np
 
 from hipex_ros.atmosphere.sutherland import SUTHERLAND_BETA, SUTHERLAND_S_K
 from hipex_ros.gasdynamics.normal_shock import check_mach_gamma
+from hipex_ros.gasdynamics.oblique_shock import theta_max
 from hipex_ros.methods.kernels import numba_enabled
 from hipex_ros.viscous.reference_temperature import R_AIR
 from hipex_ros.viscous.wall_temperature import STEFAN_BOLTZMANN
@@ -27,6 +28,10 @@ LOAD_ELEMENTS = 1 << 19
 #: Conditions x faces per block of the kernel (a few ms each, so that evaluate's worker
 #: threads share even one condition on a mesh of 16 k faces).
 BLOCK_ELEMENTS = 1 << 13
+
+#: No faces within 1e-9 of sin(theta_max) (the common case of face_block's band lists).
+_NO_FACES = np.zeros(0, dtype=np.int64)
+_NO_DECISIONS = np.zeros(0, dtype=np.bool_)
 
 _LOCK = threading.Lock()
 _MODULE = []
@@ -114,7 +119,14 @@ def block_function(kernels, mesh, conditions, direction, settings, gamma, condit
                 block_faces["all"][:, faces])
         sin_t = np.clip(direction[rows] @ mesh.normals[faces].T, -1.0, 1.0)  # as face_values
         out = np.empty((sin_t.shape[0], kernels.N_OUT))
-        kernels.face_block(table[rows], sin_t, part, scalars, out)
+        cond = table[rows]
+        kernels.face_block(cond, sin_t, part, scalars, _NO_FACES, _NO_FACES, _NO_DECISIONS, out)
+        if out[:, -1].any():  # faces within 1e-9 of sin(theta_max): numpy's arcsin decides
+            band_rows, band_cols = np.nonzero((sin_t >= cond[:, kernels.S_LO, None])
+                                              & (sin_t <= cond[:, kernels.S_HI, None]))
+            attached = (np.arcsin(sin_t[band_rows, band_cols])
+                        <= theta_max(mach[rows][band_rows], gamma)[0])  # as edge_state
+            kernels.face_block(cond, sin_t, part, scalars, band_rows, band_cols, attached, out)
         return rows, out[:, 0:3], out[:, 3:6], out[:, 6], out[:, 7]
 
     return block, q_s

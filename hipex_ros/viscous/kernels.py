@@ -16,12 +16,13 @@ only +, *, /, sqrt and selects, so that the compiler runs them in SIMD lanes:
   Lees' angle phi = acos(sin theta) from atan2_pos (methods.kernels.vector_math);
 - both branches of every choice (laminar or turbulent, attached or detached, nose or plate)
   are computed and one is selected;
-- faces within 1e-9 of sin(theta_max) are decided afterwards by math.asin, as the numpy path
-  decides them (a rare scalar pass).
+- faces within 1e-9 of sin(theta_max) are counted; where there are any the caller runs the
+  block again with numpy's arcsin decision for them (hipex_ros.viscous.compiled), so that
+  attached or detached is the numpy path's bit for bit.
 
-The kernel writes the friction weights w = tau / cos theta and w sin theta of each face (the
-caller sums them with the numpy path's matrix products) and each condition's largest heat
-flux and wall temperature.  The two paths agree to rounding (test/test_viscous_kernel.py).
+Per condition the kernel sums the friction force and moment from the weights w = tau /
+cos theta and w sin theta of each face (loads.weight_sums' products, reassociated so that
+they vectorize) and takes the largest heat flux and wall temperature.  The two paths agree to rounding (test/test_viscous_kernel.py).
 
 Import only where numba is installed (hipex_ros.methods.kernels.numba_enabled); `load` does.
 """
@@ -47,8 +48,9 @@ N_CONDITION = 24
 #: turbulent, c_h = Pr^(-2/3) gamma R / (gamma - 1), transition Re, eps sigma, the fixed
 #: wall temperature (NaN: radiative equilibrium).
 N_SCALARS = 10
-#: Columns of the output of `face_block`: force (3), moment (3), max flux, max wall.
-N_OUT = 8
+#: Columns of the output of `face_block`: force (3), moment (3), max flux, max wall, the
+#: count of faces within 1e-9 of sin(theta_max).
+N_OUT = 9
 
 
 @njit(inline="always", error_model="numpy")
@@ -230,7 +232,7 @@ def _boundary_layer(srow, pe, te, me, cx, cy, cz, nose_, nose_h_, flux_, wall_, 
 
 
 @njit(error_model="numpy", fastmath={"contract"})
-def face_block(table, sin_theta, faces, sc, out):
+def face_block(table, sin_theta, faces, sc, band_rows, band_cols, band_attached, out):
     """
     Friction force and moment and heating maxima of conditions x faces (module docstring).
 
@@ -238,9 +240,13 @@ def face_block(table, sin_theta, faces, sc, out):
     product, so that both carry the same rounding into Lees' ratio); faces (14, f), the
     block's faces by row: centroid x, y, z, |c|^2, A, n A (3), (c - r_ref) A (3),
     (c - r_ref) x n A (3) (each row contiguous: the loops index them by position only, so
-    that the compiler vectorizes them); sc (N_SCALARS,).  out (c, N_OUT): the parts of
-    loads.weight_sums, force (3) and moment (3), then the largest heat flux and wall
-    temperature (NaN propagates, as np.max).
+    that the compiler vectorizes them); sc (N_SCALARS,).  A face within 1e-9 of
+    sin(theta_max) is taken as attached, unless listed in band_rows, band_cols (k,) int
+    (row-major order) with band_attached (k,) bool: the numpy path's decision, which the
+    caller supplies (compiled.block_function) when out's last column counts such faces.
+    out (c, N_OUT): the parts of loads.weight_sums, force (3) and moment (3), the largest
+    heat flux and wall temperature (NaN propagates, as np.max), the count of faces within
+    1e-9 of sin(theta_max).
     """
     g = sc[0]
     n = sin_theta.shape[1]
@@ -250,9 +256,10 @@ def face_block(table, sin_theta, faces, sc, out):
     nose_, nose_h_, nose_s = np.empty(n), np.empty(n), np.empty(n)
     nose_list = np.empty(n, dtype=np.int64)
     sums = np.empty(10)
+    band = 0
     for i in range(table.shape[0]):
         cond = table[i]
-        s_lo, s_hi, t_max = cond[S_LO], cond[S_HI], cond[THETA_MAX]
+        s_lo, s_hi = cond[S_LO], cond[S_HI]
         srow = sin_theta[i]
         k = _edge_constants(cond, g)
         m = cond[MACH]
@@ -273,12 +280,12 @@ def face_block(table, sin_theta, faces, sc, out):
             for q in range(n):  # both states, one selected (vectorized)
                 s = srow[q]
                 pe[q], te[q], me[q] = _edge(s, s <= s_hi, k)
-        if edges:  # within 1e-9 of sin(theta_max): asin decides, as the numpy path
-            for q in range(n):
-                s = srow[q]
-                if s >= s_lo and s <= s_hi:
-                    ratio_p, ratio_t, edge_m = _edge(s, math.asin(s) <= t_max, k)
-                    pe[q], te[q], me[q] = ratio_p, ratio_t, edge_m
+        while band < band_rows.shape[0] and band_rows[band] < i:
+            band += 1
+        while band < band_rows.shape[0] and band_rows[band] == i:  # numpy's decisions
+            q = band_cols[band]
+            pe[q], te[q], me[q] = _edge(srow[q], band_attached[band], k)
+            band += 1
         n_nose = 0
         for q in range(n):  # gather the nose faces (store always, advance on a nose face)
             nose_list[n_nose] = q
@@ -305,6 +312,7 @@ def face_block(table, sin_theta, faces, sc, out):
         row[5] = sums[4] * dy - sums[5] * dx - sums[9]
         row[6] = np.max(flux_)
         row[7] = np.max(wall_)
+        row[8] = edges
 
 
 @njit(error_model="numpy", fastmath={"reassoc", "nsz"})
@@ -321,5 +329,7 @@ def _weighted_sums(w, ws, faces, sums):
 
 def warm():
     """Compile `face_block` (or load it from numba's disk cache) on an empty block."""
+    none = np.zeros(0, dtype=np.int64)
     face_block(np.zeros((0, N_CONDITION)), np.zeros((0, 1)), np.zeros((14, 1)),
-               np.zeros(N_SCALARS), np.zeros((0, N_OUT)))
+               np.zeros(N_SCALARS), none, none, np.zeros(0, dtype=np.bool_),
+               np.zeros((0, N_OUT)))

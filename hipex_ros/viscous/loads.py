@@ -181,8 +181,12 @@ def face_values(mesh, faces, direction, cond, settings, gamma):
     rows = nose[0]
     # Lees' ratio on the nose faces only (phi = pi/2 - theta from the stagnation point)
     cos_phi = sin_t[nose]   # phi = pi/2 - theta: cos(phi) = sin(theta), sin(phi) = cos(theta)
-    nose_conductance = (stagnation.lees_distribution(np.arccos(cos_phi), cond.mach[rows, 0],
-                                                     gamma, cos_t[nose], cos_phi)
+    # phi = atan2(sin phi, cos phi) with sin phi = cos theta = sqrt(1 - s^2) as computed:
+    # consistent with the sin(phi) Lees' ratio takes (arccos(s) is not, by up to 1e-11 of
+    # the ratio on faces nearly normal to the flow, where 1 - s^2 loses digits)
+    sin_phi = cos_t[nose]
+    nose_conductance = (stagnation.lees_distribution(np.arctan2(sin_phi, cos_phi),
+                                                     cond.mach[rows, 0], gamma, sin_phi, cos_phi)
                         * cond.stag_conductance[rows, 0])
     nose_drive = cond.stag.temperature_k[rows, 0]
 
