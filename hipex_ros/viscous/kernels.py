@@ -22,7 +22,8 @@ only +, *, /, sqrt and selects, so that the compiler runs them in SIMD lanes:
 
 Per condition the kernel sums the friction force and moment from the weights w = tau /
 cos theta and w sin theta of each face (loads.weight_sums' products, reassociated so that
-they vectorize) and takes the largest heat flux and wall temperature.  The two paths agree to rounding (test/test_viscous_kernel.py).
+they vectorize) and takes the largest heat flux and wall temperature.  The two paths agree
+to rounding (test/test_viscous_kernel.py).
 
 Import only where numba is installed (hipex_ros.methods.kernels.numba_enabled); `load` does.
 """
