@@ -18,7 +18,8 @@ With --rates every flight state carries body rates (seven values: p, q, r = BENC
 the rotating-body path of the core); without, four values (no rates).
 
 Usage: python benchmarks/bench_node.py [--faces 10000 100000] [--samples 500] [--duration 2]
-       [--trials 3] [--method NAME] [--markers] [--rates] [--big-faces 1000000 ...]
+       [--trials 3] [--method NAME] [--markers] [--rates] [--viscous]
+       [--big-faces 1000000 ...]
        [--big-samples 300]
 """
 
@@ -208,7 +209,8 @@ def bench_mesh(path, faces, args, domain, markers=None, rates=True, samples=None
         handle.write("/**:\n  ros__parameters:\n"
                      f"    mesh_path: \"{path}\"\n"
                      f"    publish_markers: {'true' if markers else 'false'}\n"
-                     f"    method: \"{args.method}\"\n")
+                     f"    method: \"{args.method}\"\n"
+                     f"    viscous: {'true' if args.viscous else 'false'}\n")
     proc = subprocess.Popen(node_command() + ["--ros-args", "--params-file", params], env=env,
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
@@ -274,6 +276,8 @@ def main(argv=None):
     parser.add_argument("--big-samples", type=int, default=300)
     parser.add_argument("--rates", action="store_true",
                         help="seven-value flight states with body rates (BENCH_RATES_RADPS)")
+    parser.add_argument("--viscous", action="store_true",
+                        help="skin friction and heating on (the node's viscous parameter)")
     args = parser.parse_args(argv)
     results = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -289,7 +293,8 @@ def main(argv=None):
             results.append(bench_mesh(path, 20 * frequency ** 2, args, domain, markers, rates,
                                       samples))
     print()
-    print(f"aero_node ({args.method}, {'7 values, rates' if args.rates else '4 values'}): "
+    print(f"aero_node ({args.method}{', viscous' if args.viscous else ''}, "
+          f"{'7 values, rates' if args.rates else '4 values'}): "
           f"flight_state -> aero/coefficients over DDS (localhost)")
     print(f"{'faces':>8} {'markers':>8} {'median ms':>10} {'p99 ms':>8} {'samples':>8} "
           f"{'lost':>5} {'lossless Hz (all trials)':>25} {'(some trial)':>13}")

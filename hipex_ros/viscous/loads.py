@@ -305,6 +305,7 @@ def viscous_sums(mesh, conditions, direction, settings, moment_ref_m, gamma=1.4,
     if kernels is not None:  # smaller blocks: a single condition on a large mesh uses threads
         block_elements = min(block_elements, compiled_path.BLOCK_ELEMENTS)
     face_step = min(n_face, max(256, block_elements))
+    face_step = -(-n_face // -(-n_face // face_step))  # equal face blocks, no small remainder
     cond_step = max(1, block_elements // face_step)
     blocks = [(slice(c0, min(n_cond, c0 + cond_step)), slice(f0, min(n_face, f0 + face_step)))
               for c0 in range(0, n_cond, cond_step) for f0 in range(0, n_face, face_step)]
