@@ -132,8 +132,9 @@ def test_evaluate_fused_equals_numpy(monkeypatch, n_cond, block):
             assert fused[key] == value
         elif value.dtype.kind in "iu":
             np.testing.assert_array_equal(fused[key], value, err_msg=key)
-        else:
-            scale = np.abs(value).max()
+        else:  # to 1e-12, or 1e-13 of the unit force where a coefficient cancels (CYw):
+            # the kernel sums the loads in its own order (kernels/face_sums.py), not BLAS's
+            scale = max(np.abs(value).max(), 1.0)
             np.testing.assert_allclose(fused[key], value, rtol=1e-12, atol=1e-13 * scale,
                                        err_msg=key)
 

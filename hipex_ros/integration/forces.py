@@ -18,7 +18,7 @@ import numpy as np
 
 from hipex_ros.errors import HipexError, plain
 from hipex_ros.frames import wind_to_body
-from hipex_ros.integration import cones, extremes, rates
+from hipex_ros.integration import cones, extremes, fused_sums, rates
 from hipex_ros.integration.face_cache import face_loads as _face_loads, face_pairs as _face_pairs
 from hipex_ros.integration.temperature import check_gas, condition_temperatures
 from hipex_ros.methods.compose import pressure_law
@@ -178,6 +178,9 @@ def _dense_sums(direction, mach, k, law, gamma, loads, normals_t, areas, block_e
     n_cond, n_face = direction.shape[0], normals_t.shape[1]
     fused = None if k is not None else fused_law(law, n_cond * n_face, compiled)
     constants = None if fused is None else fused.constants(mach, gamma)
+    if fused is not None and fused.sums is not None and fused_sums.ENABLED:  # no (c, f) array
+        return fused_sums.dense_sums(fused, direction, constants, law.zero_in_shadow, loads,
+                                     normals_t, areas, block_elements, _thread_pool().map)
     detached_count = np.zeros(n_cond, dtype=np.int64)
     detached_area = np.zeros(n_cond)
     floored_count = np.zeros(n_cond, dtype=np.int64)

@@ -61,12 +61,15 @@ class FusedLaw(NamedTuple):
     constants(mach (C,) float, gamma float) -> (C, K) float; block(sin_theta (c, f) float
     unclipped, constants (c, K), areas (f,) float) -> (cp (c, f) with 0 in shadow, detached
     count (c,) int, detached area (c,) float[, floored count (c,) int: a `signed` law's
-    faces floored at vacuum]); warm() compiles (or loads) the kernel.
+    faces floored at vacuum]); warm() compiles (or loads) the kernel.  sums(direction (c, 3),
+    constants (c, K), normals_t (3, F), loads_t (6, F), areas (F,), f0, f1, zero_in_shadow)
+    -> the face sums of faces f0..f1 with no (c, f) array (kernels/face_sums.py), or None.
     """
 
     constants: Callable
     block: Callable
     warm: Callable
+    sums: Optional[Callable] = None
 
 
 def _load(module: str) -> FusedLaw:

@@ -28,7 +28,7 @@ import numpy as np
 
 from hipex_ros.gasdynamics.normal_shock import check_mach_gamma
 from hipex_ros.methods.detachment import RULES, wedge_limit
-from hipex_ros.methods.kernels import FusedLaw
+from hipex_ros.methods.kernels import FusedLaw, njit
 from hipex_ros.methods.kernels.distinct import njit_distinct
 from hipex_ros.methods.kernels import prandtl_meyer as pm
 from hipex_ros.methods.kernels import tangent_cone as cone
@@ -48,7 +48,65 @@ _IMPACTS = {"tangent-wedge": WEDGE, "tangent-cone": CONE, "newtonian": SIN2,
             "modified-newtonian": SIN2}
 
 
-@njit_distinct(error_model="numpy")
+@njit(inline="always", error_model="numpy")
+def lit_law(k, impact, table, lit_s, n_lit, lit_cp, lit_detached):
+    """
+    Impact Cp of the n_lit lit faces lit_s of one condition (constants k) into lit_cp.
+
+    lit_detached (n,): 1.0 where detached.  Returns the detached count and the number of
+    faces within 1e-9 of sin(theta*) left attached and not counted (the numpy law decides).
+    """
+    cp_max, s_lo, s_hi = k[8], k[9], k[10]
+    cp_star, s2, inv_den = k[RULE], k[RULE + 1], k[RULE + 2]
+    edge = hits = 0
+    if impact == WEDGE:
+        scale, half, e, m2m1, c4, c0, factor = k[0], k[1], k[2], k[3], k[4], k[5], k[7]
+        for j in range(n_lit):  # vectorized: selects, no branch
+            s = lit_s[j]
+            attached = _attached_cp(min(s, s_hi), scale, half, e, m2m1, c4, c0, factor)
+            beyond = s > s_hi
+            edge += s >= s_lo and not beyond
+            hits += beyond
+            rule = cp_star + (cp_max - cp_star) * min(max((s * s - s2) * inv_den, 0.0), 1.0)
+            lit_cp[j] = rule if beyond else attached
+            lit_detached[j] = 1.0 if beyond else 0.0
+    elif impact == SIN2:  # Cp = k sin^2 theta, k in the Cp,max column; no detachment
+        for j in range(n_lit):
+            s = lit_s[j]
+            lit_cp[j] = cp_max * (s * s)
+            lit_detached[j] = 0.0
+    else:
+        cone.cone_cp(lit_s, n_lit, k, table, lit_cp, lit_detached)  # (set below)
+        for j in range(n_lit):
+            s = lit_s[j]
+            beyond = s > s_hi
+            edge += s >= s_lo and not beyond
+            hits += beyond
+            rule = cp_star + (cp_max - cp_star) * min(max((s * s - s2) * inv_den, 0.0), 1.0)
+            lit_cp[j] = rule if beyond else lit_cp[j]
+            lit_detached[j] = 1.0 if beyond else 0.0
+    return hits, edge
+
+
+@njit(inline="always", error_model="numpy")
+def dark_law(k, kind, pm_table, dark_s, n_dark, dark_cp, work_a, work_b):
+    """
+    Shadow Cp of the n_dark leeward faces dark_s (kind CONSTANT or EXPANSION) into dark_cp.
+
+    work_a, work_b (n,): workspace.  Returns the floored count and the number of faces
+    within 1e-12 of nu_max (the numpy law decides them).
+    """
+    if kind == CONSTANT:
+        value = k[SHADOW]
+        for j in range(n_dark):
+            dark_cp[j] = value
+    elif kind == EXPANSION:
+        return pm.shadow_cp(dark_s, n_dark, k[SHADOW + 1:], pm_table, k[12], dark_cp,
+                            work_a, work_b)
+    return 0, 0
+
+
+@njit_distinct(error_model="numpy", fastmath={"contract"})  # a * b + c: one FMA
 def block_kernel(sin_theta, consts, areas, impact, kind, table, pm_table, cp, count, area,
                  edges, floored, nu_edges, lit_s, lit_face, lit_area, lit_cp, lit_detached,
                  dark_s, dark_face, dark_cp):
@@ -63,8 +121,6 @@ def block_kernel(sin_theta, consts, areas, impact, kind, table, pm_table, cp, co
     n_cond, n_face = sin_theta.shape
     for c in range(n_cond):
         k = consts[c]
-        cp_max, s_lo, s_hi, gamma = k[8], k[9], k[10], k[12]
-        cp_star, s2, inv_den = k[RULE], k[RULE + 1], k[RULE + 2]
         srow, cp_row = sin_theta[c], cp[c]
         n_lit = n_dark = 0
         if kind == ZERO:
@@ -86,51 +142,16 @@ def block_kernel(sin_theta, consts, areas, impact, kind, table, pm_table, cp, co
                 dark_face[n_dark] = f
                 n_dark += s < 0.0
                 cp_row[f] = 0.0
-        edge = hits = 0
-        if impact == WEDGE:
-            scale, half, e, m2m1, c4, c0, factor = k[0], k[1], k[2], k[3], k[4], k[5], k[7]
-            for j in range(n_lit):  # vectorized: selects, no branch
-                s = lit_s[j]
-                attached = _attached_cp(min(s, s_hi), scale, half, e, m2m1, c4, c0, factor)
-                beyond = s > s_hi
-                edge += s >= s_lo and not beyond
-                hits += beyond
-                rule = cp_star + (cp_max - cp_star) * min(max((s * s - s2) * inv_den, 0.0),
-                                                          1.0)
-                lit_cp[j] = rule if beyond else attached
-                lit_detached[j] = 1.0 if beyond else 0.0
-        elif impact == SIN2:  # Cp = k sin^2 theta, k in the Cp,max column; no detachment
-            for j in range(n_lit):
-                s = lit_s[j]
-                lit_cp[j] = cp_max * (s * s)
-                lit_detached[j] = 0.0
-        else:
-            cone.cone_cp(lit_s, n_lit, k, table, lit_cp, lit_detached)  # (set below)
-            for j in range(n_lit):
-                s = lit_s[j]
-                beyond = s > s_hi
-                edge += s >= s_lo and not beyond
-                hits += beyond
-                rule = cp_star + (cp_max - cp_star) * min(max((s * s - s2) * inv_den, 0.0),
-                                                          1.0)
-                lit_cp[j] = rule if beyond else lit_cp[j]
-                lit_detached[j] = 1.0 if beyond else 0.0
+        hits, edges[c] = lit_law(k, impact, table, lit_s, n_lit, lit_cp, lit_detached)
         for j in range(n_lit):  # scatter
             cp_row[lit_face[j]] = lit_cp[j]
         count[c] = hits
         area[c] = wedge._masked_sum(lit_area[:n_lit], lit_detached[:n_lit]) if hits else 0.0
-        edges[c] = edge
-        floored[c] = nu_edges[c] = 0
-        if kind == CONSTANT:
-            value = k[SHADOW]
-            for j in range(n_dark):
-                cp_row[dark_face[j]] = value
-        elif kind == EXPANSION:
-            # (lit_cp, lit_area are free again: the workspace of the expansion)
-            floored[c], nu_edges[c] = pm.shadow_cp(dark_s, n_dark, k[SHADOW + 1:], pm_table,
-                                                   gamma, dark_cp, lit_cp, lit_area)
-            for j in range(n_dark):
-                cp_row[dark_face[j]] = dark_cp[j]
+        # (lit_cp, lit_area are free again: the workspace of the expansion)
+        floored[c], nu_edges[c] = dark_law(k, kind, pm_table, dark_s, n_dark, dark_cp, lit_cp,
+                                           lit_area)
+        for j in range(n_dark):
+            cp_row[dark_face[j]] = dark_cp[j]
 
 
 def constants(impact: str, shadow: str, rule: str, mach: np.ndarray, gamma: float) -> np.ndarray:
@@ -172,6 +193,16 @@ def constants(impact: str, shadow: str, rule: str, mach: np.ndarray, gamma: floa
     elif shadow != "zero":
         out[:, SHADOW] = get_shadow(shadow).cp(np.full(m.shape, -1.0), m, g)[0]
     return out
+
+
+def impact_code(impact: str) -> int:
+    """The kernel's code of an impact method: WEDGE, CONE or SIN2."""
+    return _IMPACTS[impact]
+
+
+def shadow_kind(shadow: str) -> int:
+    """The kernel's code of a shadow law: ZERO, CONSTANT or EXPANSION."""
+    return EXPANSION if shadow == "prandtl-meyer" else ZERO if shadow == "zero" else CONSTANT
 
 
 def _cone_limit(consts, mach, gamma):
@@ -219,12 +250,11 @@ def block(impact: str, shadow: str, rule: str, sin_theta: np.ndarray, consts: np
     nu_edges = np.empty(n_cond, dtype=np.int64)
     sin_theta = np.ascontiguousarray(sin_theta)
     areas = np.ascontiguousarray(areas)
-    kind = (EXPANSION if shadow == "prandtl-meyer" else ZERO if shadow == "zero"
-            else CONSTANT)
+    kind = shadow_kind(shadow)
     table = cone.flat_table(gamma) if impact == "tangent-cone" else cone.NO_TABLE
     pm_table = pm.start_table(gamma) if kind == EXPANSION else cone.NO_TABLE
     work = [np.empty(n_face) for _ in range(6)]
-    block_kernel(sin_theta, consts, areas, _IMPACTS[impact], kind, table, pm_table, cp, count,
+    block_kernel(sin_theta, consts, areas, impact_code(impact), kind, table, pm_table, cp, count,
                  area, edges, floored, nu_edges, work[0], np.empty(n_face, dtype=np.int64),
                  *work[1:5], np.empty(n_face, dtype=np.int64), work[5])
     mach = consts[:, 11]
@@ -246,17 +276,25 @@ def block(impact: str, shadow: str, rule: str, sin_theta: np.ndarray, consts: np
     return cp, count, area, floored
 
 
+def _sums(impact, shadow, *args):
+    """The face sums of a model (kernels/face_sums.py sums; imported on use)."""
+    from hipex_ros.methods.kernels.face_sums import sums
+    return sums(impact, shadow, *args)
+
+
 def _warm(impact, shadow, rule):
-    """Compile, or load from the disk cache, the kernel (a 2 x 4 block)."""
+    """Compile, or load from the disk cache, the kernels (a 2 x 4 block)."""
     law = FUSED[f"{impact}/{shadow}/{rule}"]
-    law.block(np.array([[-0.5, 0.3, 0.9, 0.0], [0.1, -0.6, 1.0, -1.0]]),
-              law.constants(np.array([5.0, 20.0]), 1.4), np.ones(4))
+    consts = law.constants(np.array([5.0, 20.0]), 1.4)
+    law.block(np.array([[-0.5, 0.3, 0.9, 0.0], [0.1, -0.6, 1.0, -1.0]]), consts, np.ones(4))
+    from hipex_ros.methods.kernels.face_sums import warm_sums
+    warm_sums(law.sums, consts)
 
 
 def _fused(impact, shadow, rule):
     """The FusedLaw of a model."""
     return FusedLaw(partial(constants, impact, shadow, rule), partial(block, impact, shadow, rule),
-                    partial(_warm, impact, shadow, rule))
+                    partial(_warm, impact, shadow, rule), partial(_sums, impact, shadow))
 
 
 #: The compiled models, by "impact/shadow/rule": every pressure model that is not a

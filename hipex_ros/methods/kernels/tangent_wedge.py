@@ -137,20 +137,26 @@ def _attached_cp(s, scale, half, e, m2m1, c4, c0, factor):
     a = scale s, multiplied through by q: r = R / q with R^2 = a^2 + q^2 / 3,
     -z = a (a^2 + (1+e)/2 q^2) / R^3, v = V / q with V = 2 R cos(acos(-z)/3) + a, so that
     P = e a / V and S = (1 + P) q / V; W = S + sqrt(S^2 - 4 P) and p2/p1 as
-    _pressure_from_w.  Three divisions and three square roots.
+    _pressure_from_w.  Multiplied through by V^4: with X = (V + e a)^2 q^2 and
+    D = X - 4 e a V^3 (= V^4 (S^2 - 4 P)), (W V^2)^2 = X + D + 2 sqrt(X D) (a sum of
+    non-negative terms), so that q and sqrt(S^2 - 4 P) are one square root and 1 / V
+    goes: two divisions and two square roots, the units these loops wait on.
     """
     a = scale * s
     q2 = 1.0 - s * s
-    q = math.sqrt(q2)
     a2 = a * a
     big_r2 = a2 + q2 * _THIRD
     big_r = math.sqrt(big_r2)
-    x = min(a * (a2 + half * q2) / (big_r * big_r2), 1.0)      # -z
-    inv = 1.0 / (2.0 * big_r * cos_third(x) + a)                # 1 / V
-    p = e * a * inv                                             # P
-    total = (p + 1.0) * q * inv                                 # S
-    w = total + math.sqrt(max(total * total - p * 4.0, 0.0))    # W = 2 w_weak
-    return (c4 / (w * w * m2m1 + 4.0) + c0 - 1.0) * factor
+    x = min(a * (a2 + half * q2) / (big_r * big_r2), 1.0)     # -z
+    v = 2.0 * big_r * cos_third(x) + a                         # V
+    ea = e * a
+    u = v + ea
+    big_x = u * u * q2                                          # X = (V + e a)^2 q^2
+    v2 = v * v
+    d = max(big_x - 4.0 * ea * v2 * v, 0.0)                     # D
+    n2 = (big_x + d) + 2.0 * math.sqrt(big_x * d)               # (W V^2)^2
+    v4 = v2 * v2
+    return (c4 * v4 / (n2 * m2m1 + 4.0 * v4) + c0 - 1.0) * factor
 
 
 @njit(error_model="numpy", fastmath={"reassoc", "nsz"})
@@ -162,7 +168,7 @@ def _masked_sum(values, mask):
     return total
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", fastmath={"contract"})  # a * b + c: one FMA
 def cp_block(sin_theta, consts, areas, cp, count, area, edges):
     """
     Tangent-wedge Cp of a block, and the number and area of its detached faces per condition.
@@ -240,11 +246,19 @@ def tangent_wedge_block(sin_theta: np.ndarray, consts: np.ndarray, areas: np.nda
     return cp, count, area
 
 
+def _sums(*args):
+    """The face sums of tangent-wedge (kernels/face_sums.py wedge_sums; imported on use)."""
+    from hipex_ros.methods.kernels.face_sums import wedge_sums
+    return wedge_sums(*args)
+
+
 def warm() -> None:
-    """Compile, or load from the disk cache, the kernel (a 2 x 3 block)."""
-    tangent_wedge_block(np.array([[-0.5, 0.3, 0.9], [0.1, 0.6, 1.0]]),
-                        constants(np.array([5.0, 20.0]), 1.4), np.ones(3))
+    """Compile, or load from the disk cache, the kernels (a 2 x 3 block)."""
+    consts = constants(np.array([5.0, 20.0]), 1.4)
+    tangent_wedge_block(np.array([[-0.5, 0.3, 0.9], [0.1, 0.6, 1.0]]), consts, np.ones(3))
+    from hipex_ros.methods.kernels.face_sums import warm_sums
+    warm_sums(_sums, consts)
 
 
 #: The compiled law of tangent-wedge (methods.kernels).
-FUSED = FusedLaw(constants, tangent_wedge_block, warm)
+FUSED = FusedLaw(constants, tangent_wedge_block, warm, _sums)
