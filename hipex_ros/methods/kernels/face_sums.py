@@ -6,7 +6,7 @@ without any conditions x faces array: per condition, over the faces f0..f1 of a 
 
 - sin theta = d . n of each face, as OpenBLAS's dgemm computes the product direction @ normals
   (z term last, fused multiply-adds: the same bits, so the same lit and leeward faces);
-- the largest sin(theta) and its first face (`rotating._first_max`, numpy's argmax);
+- the largest sin(theta) and its first face (kernels/first_max.py, numpy's argmax);
 - the law of kernels/composed.py (`lit_law` on the lit faces, `dark_law` on the leeward
   ones): tangent-wedge, tangent-cone or Cp = k sin^2 theta with a detachment rule and a
   shadow law;
@@ -27,23 +27,30 @@ from hipex_ros.methods.kernels import njit
 from hipex_ros.methods.kernels import composed
 from hipex_ros.methods.kernels.composed import CONE, dark_law, EXPANSION, lit_law, ZERO
 from hipex_ros.methods.kernels.distinct import njit_distinct
-from hipex_ros.methods.kernels.rotating import _first_max
+from hipex_ros.methods.kernels.first_max import first_max
 from hipex_ros.methods.kernels import prandtl_meyer as pm
 from hipex_ros.methods.kernels import tangent_cone as cone
 
 #: Columns of the float outputs: the six load sums, max Cp, max sin(theta), detached area.
 N_FLOAT = 9
+#: Conditions whose load sums share one read of the loads (`_load_sums_4`).
+GROUP = 4
 #: Columns of the int outputs: face of max Cp, face of max sin(theta), detached count,
 #: floored count, flag (1: the caller recomputes the condition).
 N_INT = 5
+
+
+@njit(inline="always", error_model="numpy")
+def _sin(dx, dy, dz, normals_t, i):
+    """d . n of face i (normals_t (3, F)); with FMA contraction, dgemm's bits (z term last)."""
+    return dz * normals_t[2, i] + (dy * normals_t[1, i] + dx * normals_t[0, i])
 
 
 @njit(error_model="numpy", fastmath={"contract"})
 def _sin_row(dx, dy, dz, normals_t, f0, n_face, out):
     """out[:n_face] = d . n of the faces f0.. (normals_t (3, F)): dgemm's FMA order."""
     for f in range(n_face):
-        i = f0 + f
-        out[f] = dz * normals_t[2, i] + (dy * normals_t[1, i] + dx * normals_t[0, i])
+        out[f] = _sin(dx, dy, dz, normals_t, f0 + f)
 
 
 @njit(error_model="numpy")
@@ -80,6 +87,46 @@ def _load_sums(cp, loads_t, f0, n_face, out):
     out[0], out[1], out[2], out[3], out[4], out[5] = t0, t1, t2, t3, t4, t5
 
 
+@njit(error_model="numpy", fastmath={"reassoc", "nsz", "contract"})
+def _load_sums_4(cp, loads_t, f0, n_face, out):
+    """`_load_sums` of the GROUP = 4 rows of cp (4, f) into out (4, N_FLOAT): one read of loads."""
+    a0 = a1 = a2 = a3 = a4 = a5 = b0 = b1 = b2 = b3 = b4 = b5 = 0.0
+    c0 = c1 = c2 = c3 = c4 = c5 = d0 = d1 = d2 = d3 = d4 = d5 = 0.0
+    for f in range(n_face):
+        i = f0 + f
+        l0, l1, l2 = loads_t[0, i], loads_t[1, i], loads_t[2, i]
+        l3, l4, l5 = loads_t[3, i], loads_t[4, i], loads_t[5, i]
+        p, q, r, t = cp[0, f], cp[1, f], cp[2, f], cp[3, f]
+        a0 += p * l0
+        a1 += p * l1
+        a2 += p * l2
+        a3 += p * l3
+        a4 += p * l4
+        a5 += p * l5
+        b0 += q * l0
+        b1 += q * l1
+        b2 += q * l2
+        b3 += q * l3
+        b4 += q * l4
+        b5 += q * l5
+        c0 += r * l0
+        c1 += r * l1
+        c2 += r * l2
+        c3 += r * l3
+        c4 += r * l4
+        c5 += r * l5
+        d0 += t * l0
+        d1 += t * l1
+        d2 += t * l2
+        d3 += t * l3
+        d4 += t * l4
+        d5 += t * l5
+    out[0, 0], out[0, 1], out[0, 2], out[0, 3], out[0, 4], out[0, 5] = a0, a1, a2, a3, a4, a5
+    out[1, 0], out[1, 1], out[1, 2], out[1, 3], out[1, 4], out[1, 5] = b0, b1, b2, b3, b4, b5
+    out[2, 0], out[2, 1], out[2, 2], out[2, 3], out[2, 4], out[2, 5] = c0, c1, c2, c3, c4, c5
+    out[3, 0], out[3, 1], out[3, 2], out[3, 3], out[3, 4], out[3, 5] = d0, d1, d2, d3, d4, d5
+
+
 @njit(error_model="numpy", fastmath={"reassoc", "nsz"})
 def _detached_area(areas, f0, lit_face, lit_detached, n_lit):
     """Sum of the areas of the lit faces flagged detached (reassociated: vectorized)."""
@@ -91,7 +138,7 @@ def _detached_area(areas, f0, lit_face, lit_detached, n_lit):
 
 @njit_distinct(error_model="numpy", fastmath={"contract"})  # a * b + c: one FMA
 def block_sums(direction, normals_t, loads_t, areas, f0, f1, consts, impact, kind, table,
-               pm_table, zero_in_shadow, fout, iout, s_row, cp_row, lit_s, lit_face, lit_cp,
+               pm_table, zero_in_shadow, fout, iout, s_row, cp_rows, lit_s, lit_face, lit_cp,
                lit_detached, dark_s, dark_face, dark_cp, work_a, work_b):
     """
     The sums of c conditions over the faces f0..f1 (module docstring), into fout and iout.
@@ -99,32 +146,38 @@ def block_sums(direction, normals_t, loads_t, areas, f0, f1, consts, impact, kin
     direction (c, 3) the airspeed directions, normals_t (3, F), loads_t (6, F) the rows of
     [n A, r x n A], areas (F,); consts (c, composed.N_CONSTANTS), impact, kind, table and
     pm_table as composed.block_kernel.  Out: fout (c, N_FLOAT), iout (c, N_INT) (faces as
-    mesh indices).  The workspace (f1 - f0,) is passed in, distinct arrays.
+    mesh indices).  The workspace (f1 - f0,), cp_rows (GROUP, f1 - f0), is passed in,
+    distinct arrays.
     """
-    n_face = f1 - f0
-    for c in range(direction.shape[0]):
+    n_face, n_cond = f1 - f0, direction.shape[0]
+    for c in range(n_cond):
+        g = c % GROUP
+        cp_row = cp_rows[g]
         k = consts[c]
-        _sin_row(direction[c, 0], direction[c, 1], direction[c, 2], normals_t, f0, n_face,
-                 s_row)
-        top, top_face = _first_max(s_row[:n_face])
+        dx, dy, dz = direction[c, 0], direction[c, 1], direction[c, 2]
+        cp_row[:n_face] = 0.0
         n_lit = n_dark = 0
         if kind == ZERO:
-            for f in range(n_face):  # gather (store always, advance if lit)
-                s = s_row[f]
+            for f in range(n_face):  # sin theta, gathered (store always, advance if lit)
+                s = _sin(dx, dy, dz, normals_t, f0 + f)
                 lit_s[n_lit] = s
                 lit_face[n_lit] = f
                 n_lit += s > 0.0
-                cp_row[f] = 0.0
         else:
-            for f in range(n_face):  # gather (store always, advance if lit / leeward)
-                s = s_row[f]
+            for f in range(n_face):  # (advance if lit / leeward)
+                s = _sin(dx, dy, dz, normals_t, f0 + f)
                 lit_s[n_lit] = s
                 lit_face[n_lit] = f
                 n_lit += s > 0.0
                 dark_s[n_dark] = s
                 dark_face[n_dark] = f
                 n_dark += s < 0.0
-                cp_row[f] = 0.0
+        if n_lit:  # the steepest face is lit: the first of the largest lit sin(theta)
+            top, where = first_max(lit_s[:n_lit])
+            top_face = lit_face[where]
+        else:
+            _sin_row(dx, dy, dz, normals_t, f0, n_face, s_row)
+            top, top_face = first_max(s_row[:n_face])
         hits, edge = lit_law(k, impact, table, lit_s, n_lit, lit_cp, lit_detached)
         floored, nu_edge = dark_law(k, kind, pm_table, dark_s, n_dark, dark_cp, work_a, work_b)
         for j in range(n_lit):  # scatter
@@ -132,17 +185,21 @@ def block_sums(direction, normals_t, loads_t, areas, f0, f1, consts, impact, kin
         for j in range(n_dark):
             cp_row[dark_face[j]] = dark_cp[j]
         out = fout[c]
-        _load_sums(cp_row, loads_t, f0, n_face, out)
         if zero_in_shadow:  # the largest lit Cp, else 0 at the steepest face
-            best, where = _first_max(lit_cp[:n_lit])
+            best, where = first_max(lit_cp[:n_lit])
             best_face = lit_face[where] if best > 0.0 else top_face
             best = best if best > 0.0 else 0.0
         else:
-            best, best_face = _first_max(cp_row[:n_face])
+            best, best_face = first_max(cp_row[:n_face])
         out[6], out[7] = best, top
         out[8] = _detached_area(areas, f0, lit_face, lit_detached, n_lit) if hits else 0.0
         iout[c, 0], iout[c, 1] = f0 + best_face, f0 + top_face
         iout[c, 2], iout[c, 3], iout[c, 4] = hits, floored, edge > 0 or nu_edge > 0
+        if g == GROUP - 1:  # the load sums of the group's GROUP conditions
+            _load_sums_4(cp_rows, loads_t, f0, n_face, fout[c - g:c + 1])
+        elif c == n_cond - 1:  # the last, partial group
+            for h in range(g + 1):
+                _load_sums(cp_rows[h], loads_t, f0, n_face, fout[c - g + h])
 
 
 def sums(impact: str, shadow: str, direction: np.ndarray, consts: np.ndarray,
@@ -179,11 +236,11 @@ def sums(impact: str, shadow: str, direction: np.ndarray, consts: np.ndarray,
     pm_table = pm.start_table(gamma) if kind == EXPANSION else cone.NO_TABLE
     fout = np.empty((n_cond, N_FLOAT))
     iout = np.empty((n_cond, N_INT), dtype=np.int64)
-    work = [np.empty(n_face) for _ in range(9)]
+    work = [np.empty(n_face) for _ in range(8)]
     block_sums(np.ascontiguousarray(direction), normals_t, loads_t, areas, f0, f1, consts,
-               code, kind, table, pm_table, bool(zero_in_shadow), fout, iout, *work[:3],
-               np.empty(n_face, dtype=np.int64), *work[3:6], np.empty(n_face, dtype=np.int64),
-               *work[6:])
+               code, kind, table, pm_table, bool(zero_in_shadow), fout, iout, work[0],
+               np.empty((GROUP, n_face)), work[1], np.empty(n_face, dtype=np.int64),
+               *work[2:5], np.empty(n_face, dtype=np.int64), *work[5:])
     return fout, iout
 
 
