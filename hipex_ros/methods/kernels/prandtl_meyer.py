@@ -106,7 +106,7 @@ def _atan2(y, x):
     return a if y >= 0.0 else -a
 
 
-@njit_distinct(error_model="numpy")
+@njit_distinct(error_model="numpy", fastmath={"contract"})  # a * b + c: one FMA
 def _halley(b_work, theta_work, n_dark, b1, rk, q):
     """One Halley step on each b of b_work (n,) (module docstring), vectorized."""
     for j in range(n_dark):
@@ -122,7 +122,7 @@ def _halley(b_work, theta_work, n_dark, b1, rk, q):
         b_work[j] = b - f * big_p * b / ((1.0 - q) * b2 * b - f * (1.0 - q * b2 * b2))
 
 
-@njit_distinct(error_model="numpy")
+@njit_distinct(error_model="numpy", fastmath={"contract"})
 def shadow_cp(dark_s, n_dark, k, table, gamma, out, theta_work, b_work):
     """
     Prandtl-Meyer Cp of the n_dark leeward faces dark_s (< 0) of one condition, into out.
@@ -165,7 +165,7 @@ def shadow_cp(dark_s, n_dark, k, table, gamma, out, theta_work, b_work):
     return n_floored, n_edge
 
 
-@njit(error_model="numpy")
+@njit(error_model="numpy", fastmath={"contract"})  # as shadow_cp: the same bits
 def edge_nu(sin_theta, nu1, gamma):
     """
     nu2 of leeward elements (n,) as `shadow_cp` computes it, and whether it is within EDGE.
