@@ -1,0 +1,172 @@
+"""
+The compiled face sums (kernels/face_sums.py, integration/fused_sums.py) against the numpy path.
+
+The numpy path of integration/forces.py `_dense_sums` (`compiled=False`: sin theta =
+direction @ normals by BLAS, the numpy laws of methods/, integration/extremes.py, Cp @ loads)
+is the definition, checked against published tables in test_tangent_wedge.py,
+test_shadow.py and the others; the fused kernel must give the same sums to 1e-12 of the
+condition's load scale, the same largest sin(theta) and Cp and their first faces, and the
+same detached, shadow and floored counts.
+"""
+
+import numpy as np
+import pytest
+import trimesh
+from hypothesis import given, settings, strategies as st
+
+from conftest import to_mesh
+from hipex_ros.freestream import flight_conditions
+from hipex_ros.frames import wind_to_body
+from hipex_ros.geometry import mesh_from_arrays
+from hipex_ros.integration import evaluate, forces, fused_sums, Reference
+from hipex_ros.integration.face_cache import face_loads
+from hipex_ros.methods.compose import pressure_law
+
+pytest.importorskip("numba")
+from hipex_ros.methods.kernels import face_sums  # noqa: E402  (needs numba)
+from hipex_ros.methods.kernels.first_max import first_max  # noqa: E402
+
+MODELS = [("tangent-wedge", "zero", "newtonian"), ("tangent-wedge", "zero", "blend"),
+          ("tangent-wedge", "prandtl-meyer", "newtonian"), ("tangent-cone", "zero", "newtonian"),
+          ("tangent-cone", "vacuum", "blend"), ("modified-newtonian", "high-mach-base",
+                                                "newtonian"),
+          ("newtonian", "prandtl-meyer", "newtonian")]
+
+
+@pytest.fixture(autouse=True)
+def _kernel_allowed(monkeypatch):
+    """The tests choose the path themselves, whatever HIPEX_NUMBA the run was started with."""
+    monkeypatch.delenv("HIPEX_NUMBA", raising=False)
+
+
+def _directions(rng, n_cond):
+    """Airspeed directions (n_cond, 3) of random alpha, beta within 40 and 10 deg."""
+    t_bw = wind_to_body(np.radians(rng.uniform(-40, 40, n_cond)),
+                        np.radians(rng.uniform(-10, 10, n_cond)))
+    return np.ascontiguousarray(t_bw[:, :, 0])
+
+
+def _both(law, direction, mach, loads, normals_t, areas, block, gamma=1.4):
+    """forces._dense_sums on the fused kernel and on the numpy path."""
+    fused = forces._dense_sums(direction, mach, None, law, gamma, loads, normals_t, areas,
+                               block, compiled=True)
+    plain = forces._dense_sums(direction, mach, None, law, gamma, loads, normals_t, areas,
+                               block, compiled=False)
+    return fused, plain
+
+
+def _assert_same(fused, plain, rtol=1e-12):
+    """Sums to rtol of each condition's scale, extremes, faces and counts as numpy's."""
+    sums, max_cp, max_sin, count, area, cp_face, sin_face, floored = fused
+    scale = np.abs(plain[0]).max(axis=1, keepdims=True)
+    assert np.all(np.abs(sums - plain[0]) <= rtol * scale)
+    cp_scale = np.abs(plain[1]).max()
+    np.testing.assert_allclose(max_cp, plain[1], rtol=rtol, atol=0.1 * rtol * cp_scale)
+    # (the numpy path's blocks of one condition take BLAS's gemv, whose order differs from
+    # dgemm's by rounding: test_sin_theta_has_the_bits_of_blas)
+    np.testing.assert_allclose(max_sin, plain[2], rtol=1e-15)
+    np.testing.assert_array_equal(count, plain[3])
+    np.testing.assert_allclose(area, plain[4], rtol=1e-13)
+    np.testing.assert_array_equal(cp_face, plain[5])
+    np.testing.assert_array_equal(sin_face, plain[6])
+    np.testing.assert_array_equal(floored, plain[7])
+
+
+def test_sin_theta_has_the_bits_of_blas():
+    """The kernel's d . n is OpenBLAS's direction @ normals (dgemm), bit for bit."""
+    mesh = to_mesh(trimesh.creation.icosphere(subdivisions=4, radius=0.5))
+    _, normals_t = face_loads(mesh, (0.0, 0.0, 0.0))
+    direction = _directions(np.random.default_rng(0), 40)
+    np.testing.assert_array_equal(face_sums.sin_rows(direction, normals_t, 0, mesh.n_faces),
+                                  direction @ normals_t)
+
+
+@pytest.mark.parametrize("model", MODELS)
+@pytest.mark.parametrize("n_cond, block", [(1, 1 << 16), (7, 1 << 16), (64, 500)])
+def test_fused_sums_equal_the_numpy_path(model, n_cond, block):
+    """Random conditions on a closed sphere (one block, several face and condition blocks)."""
+    law = pressure_law(*model)
+    mesh = to_mesh(trimesh.creation.icosphere(subdivisions=3, radius=0.5))
+    loads, normals_t = face_loads(mesh, (0.1, -0.05, 0.02))
+    rng = np.random.default_rng(n_cond)
+    mach = np.concatenate([[1.3, 40.0], rng.uniform(1.3, 40.0, n_cond)])[-n_cond:]
+    fused, plain = _both(law, _directions(rng, n_cond), mach, loads, normals_t, mesh.areas,
+                         block)
+    _assert_same(fused, plain)
+    if model[0] in ("tangent-wedge", "tangent-cone") and n_cond > 1:
+        assert plain[3].max() > 0  # detached faces present
+    if model[1] == "prandtl-meyer" and n_cond > 1:
+        assert plain[7].max() > 0  # floored faces present
+
+
+@pytest.mark.parametrize("model", [MODELS[0], MODELS[2], MODELS[4]])
+def test_ties_keep_the_first_face(model):
+    """Every face twice (face i and i + F): the first of equal largest values, across blocks."""
+    tm = trimesh.creation.icosphere(subdivisions=3, radius=0.5)
+    mesh = mesh_from_arrays(tm.vertices, np.vstack([tm.faces, tm.faces]), watertight=False,
+                            winding_consistent=True)
+    loads, normals_t = face_loads(mesh, (0.0, 0.0, 0.0))
+    rng = np.random.default_rng(5)
+    direction = _directions(rng, 24)
+    direction[0] = (1.0, 0.0, 0.0)  # symmetric: several faces share the largest values
+    mach = rng.uniform(2.0, 30.0, 24)
+    law = pressure_law(*model)
+    for block in (1 << 16, 1200):  # one block; the twins in other face blocks
+        fused, plain = _both(law, direction, mach, loads, normals_t, mesh.areas, block)
+        _assert_same(fused, plain)
+        assert np.all(fused[5] < len(tm.faces)) and np.all(fused[6] < len(tm.faces))
+
+
+@pytest.mark.parametrize("model", [MODELS[0], MODELS[2]])
+def test_faces_at_the_detachment_and_vacuum_edges(model):
+    """Faces within 1e-13..1e-8 of sin(theta_max) and of nu_max: numpy's decisions."""
+    from hipex_ros.gasdynamics import theta_max
+    from hipex_ros.gasdynamics.prandtl_meyer import nu_max, prandtl_meyer_nu
+    gamma, mach = 1.4, np.array([3.0, 5.0, 12.0])
+    offset = np.geomspace(1e-13, 1e-8, 12)
+    band = np.concatenate([1.0 - offset, [1.0], 1.0 + offset])
+    lit = np.concatenate([np.sin(theta_max(m, gamma)[0] * band) for m in mach])
+    dark = np.concatenate([-np.sin(np.minimum((nu_max(gamma) - prandtl_meyer_nu(m, gamma))
+                                              * band, 0.5 * np.pi)) for m in mach])
+    s = np.concatenate([lit, dark, [0.3, -0.2, 0.0]])
+    normals_t = np.ascontiguousarray(np.stack([s, np.sqrt(1.0 - s * s), np.zeros_like(s)]))
+    rng = np.random.default_rng(11)
+    loads, areas = rng.uniform(-1.0, 1.0, (s.size, 6)), rng.uniform(0.5, 2.0, s.size)
+    direction = np.tile([1.0, 0.0, 0.0], (mach.size, 1))
+    fused, plain = _both(pressure_law(*model), direction, mach, loads, normals_t, areas,
+                         1 << 16)
+    # (within 1e-8 of theta_max the weak-shock root is ill-conditioned: Cp to about 1e-9)
+    _assert_same(fused, plain, rtol=1e-8)
+    np.testing.assert_array_equal(fused[2], plain[2])  # one dgemm block: the same bits
+    assert plain[3].min() > 0
+    if model[1] == "prandtl-meyer":
+        assert plain[7].min() > 0
+
+
+def test_evaluate_with_and_without_fused_sums(monkeypatch):
+    """evaluate: the fused sums and the block path of the compiled law agree to rounding."""
+    mesh = to_mesh(trimesh.creation.icosphere(subdivisions=3, radius=0.5))
+    rng = np.random.default_rng(2)
+    fc = flight_conditions(rng.uniform(20e3, 60e3, 30), mach=rng.uniform(2.0, 30.0, 30),
+                           alpha_rad=np.radians(rng.uniform(-30, 30, 30)))
+    ref = Reference(np.pi / 4)
+    fused = evaluate(mesh, fc, "tangent-wedge", ref, compiled=True)
+    monkeypatch.setattr(fused_sums, "ENABLED", False)
+    block = evaluate(mesh, fc, "tangent-wedge", ref, compiled=True)
+    for key in ("CX", "CZ", "CD", "CL", "max_cp"):
+        np.testing.assert_allclose(fused[key], block[key], rtol=1e-12, atol=1e-13, err_msg=key)
+    for key in ("detached_faces", "max_cp_face_index", "max_temperature_face_index"):
+        np.testing.assert_array_equal(fused[key], block[key], err_msg=key)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.sampled_from([-np.inf, -1.0, -0.0, 0.0, 0.5, 1.0, 2.0]), min_size=1,
+                max_size=300),
+       st.integers(min_value=0, max_value=2 ** 32 - 1))
+def test_first_max_is_numpy_argmax(pool, seed):
+    """first_max: numpy's max and first argmax (ties, signed zeros, any length)."""
+    rng = np.random.default_rng(seed)
+    values = np.array(pool) + np.where(rng.random(len(pool)) < 0.3, rng.random(len(pool)), 0.0)
+    best, index = first_max(values)
+    assert index == values.argmax()
+    assert best == values.max() and np.signbit(best) == np.signbit(values[index])
