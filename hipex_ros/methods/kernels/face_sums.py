@@ -42,7 +42,7 @@ N_INT = 5
 
 @njit(inline="always", error_model="numpy")
 def _sin(dx, dy, dz, normals_t, i):
-    """Sin theta = d . n of face i (normals_t (3, F)); with FMA contraction, dgemm's bits (z term last)."""
+    """Sin theta = d . n of face i (normals_t (3, F)); contracted, dgemm's bits (z last)."""
     return dz * normals_t[2, i] + (dy * normals_t[1, i] + dx * normals_t[0, i])
 
 
