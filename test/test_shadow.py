@@ -219,7 +219,7 @@ def test_model_cli_and_parameters_carry_the_pressure_model(capsys):
     got = model.evaluate_states(states).result
     fc = flight_conditions(30000.0, velocity_mps=2000.0, alpha_rad=0.3, beta_rad=0.05)
     want = evaluate(model.mesh, fc, "tangent-wedge", model.reference, shadow="vacuum",
-                    detached_rule="blend")
+                    detached_rule="blend", compiled=True)  # a configured model's path
     assert got["CL"][0] == want["CL"][0] and got["CD"][0] == want["CD"][0]
     assert validate("shadow_method", "dark") and validate("detached_rule", "smooth")
     assert validate("shadow_method", "prandtl-meyer") == ""

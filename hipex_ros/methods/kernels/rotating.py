@@ -34,6 +34,7 @@ from typing import Callable, NamedTuple
 import numpy as np
 
 from hipex_ros.methods.kernels import njit
+from hipex_ros.methods.kernels.first_max import first_max
 from hipex_ros.methods.kernels.tangent_wedge import _attached_cp
 
 #: Law codes of the kernel (registry.Method.rotating names one).
@@ -43,8 +44,6 @@ _EDGE = 1.0e-9   # as kernels/tangent_wedge.py
 _ROOT_HALF = math.sqrt(0.5)
 _THIRD = 1.0 / 3.0
 _HI2, _LO2 = (1.0 + _EDGE) ** 2, (1.0 - _EDGE) ** 2
-#: Values per chunk of `_first_max`.
-CHUNK = 64
 #: Per-condition constants of the kernel (`_condition`).
 N_CONDITION = 13
 #: Rows of the per-face array (`face_array`): n (3), r x n (3), r = c - r_ref (3), |r|^2.
@@ -121,29 +120,6 @@ def _wedge_cp(s, m, g, gp1, gm1, ex1, ex2, rational):
     detached = _pitot_cp(m, g, gp1, gm1, ex1, ex2, rational) * (s * s)
     edge = hyp2 >= y2 * _LO2
     return (detached if beyond else attached), (1 if beyond else (-1 if edge else 0))
-
-
-@njit(error_model="numpy", fastmath={"nnan", "ninf", "nsz"})
-def _first_max(values):
-    """
-    The largest of `values` (n,) and its first index, as numpy's argmax (-inf, 0 if n = 0).
-
-    The maximum of each chunk of CHUNK values (vectorized), then the first index in the first
-    chunk that holds it; NaN-free input (the caller flags NaN first).
-    """
-    n = values.shape[0]
-    best, where = -np.inf, 0
-    for c0 in range(0, n, CHUNK):
-        top = -np.inf
-        for i in range(c0, min(n, c0 + CHUNK)):
-            v = values[i]
-            top = v if v > top else top
-        if top > best:
-            best, where = top, c0
-    for i in range(where, min(n, where + CHUNK)):
-        if values[i] == best:
-            return best, i
-    return best, 0
 
 
 @njit(error_model="numpy")
@@ -299,7 +275,7 @@ def rate_rows(law, direction, speed, omega, sound, faces, areas, loads_t, g, fou
         iout[c, 3] = bad > 0 or (law != 0 and slow > 0)
         if iout[c, 3]:
             continue
-        fout[c, 7], iout[c, 1] = _first_max(s_all)
+        fout[c, 7], iout[c, 1] = first_max(s_all)
         top_face = iout[c, 1]
         n_lit = 0
         if law == 2:
@@ -327,7 +303,7 @@ def rate_rows(law, direction, speed, omega, sound, faces, areas, loads_t, g, fou
             fout[c, 8] = 0.0
         iout[c, 2] = hits
         _load_sums(cp_all, loads_t, fout[c])
-        best, best_face = _first_max(cp_all)
+        best, best_face = first_max(cp_all)
         if not best > 0.0:  # no face lit: 0, at the steepest face
             best, best_face = 0.0, top_face
         fout[c, 6], iout[c, 0] = best, best_face
