@@ -156,13 +156,36 @@ def shadow_cp(dark_s, n_dark, k, table, gamma, out, theta_work, b_work):
         theta_work[j] = theta
     for _ in range(1 if n_low == 0 else 3):  # near M = 1 the start is poorer: 3 steps
         _halley(b_work, theta_work, n_dark, b1, rk, q)
+    if gamma == 1.4:  # p2/p1 = x^3.5 = x^3 sqrt(x): one division and one root
+        _pressure(b_work, theta_work, n_dark, nu1, top, h, 1.0 + h * (1.0 + b1 * b1), 0.0,
+                  0.0, factor, True, out)
+    else:
+        _pressure(b_work, theta_work, n_dark, nu1, top, h, 0.0, power, log_a, factor, False,
+                  out)
+    return n_floored, n_edge
+
+
+@njit(inline="always", error_model="numpy")
+def _pressure(b_work, theta_work, n_dark, nu1, top, h, big_a, power, log_a, factor, rational,
+              out):
+    """
+    Cp of the faces of b_work, theta_work (n,) into out: vacuum where floored, else p2/p1.
+
+    p2/p1 = x^(gamma/(gamma-1)), x = A / (1 + h M2^2), A = 1 + h M1^2 (isentropic, NACA
+    1135 eq. 44): for gamma = 1.4 (`rational`, A given) x^3 sqrt(x), else exp(power
+    (log A - log(1 + h M2^2))) (log A given).
+    """
     for j in range(n_dark):
         b = b_work[j]
-        p = exp_neg(power * (log_a - log_pos(1.0 + h * (1.0 + b * b))))
+        m2 = 1.0 + h * (1.0 + b * b)
+        if rational:
+            x = big_a / m2
+            p = x * x * x * math.sqrt(x)
+        else:
+            p = exp_neg(power * (log_a - log_pos(m2)))
         nu2 = nu1 + theta_work[j]
         beyond = nu2 >= top and abs(nu2 - top) > EDGE * top
         out[j] = -factor if beyond else (p - 1.0) * factor
-    return n_floored, n_edge
 
 
 @njit(error_model="numpy", fastmath={"contract"})  # as shadow_cp: the same bits
