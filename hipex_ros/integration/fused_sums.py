@@ -98,8 +98,7 @@ def dense_sums(fused, direction, consts, zero_in_shadow, loads, normals_t, areas
 
     if len(blocks) == 1:
         _, fout, iout = block(blocks[0])
-        return (fout[:, :6], fout[:, 6], fout[:, 7], iout[:, 2], fout[:, 8], iout[:, 0],
-                iout[:, 1], iout[:, 3])
+        return _columns(fout, iout[:, [2, 0, 1, 3]])
     fout = np.zeros((n_cond, 9))
     fout[:, 6:8] = -np.inf
     iout = np.zeros((n_cond, 4), dtype=np.int64)
@@ -110,5 +109,17 @@ def dense_sums(fused, direction, consts, zero_in_shadow, loads, normals_t, areas
         extremes.merge_max(out[:, 7], ints[:, 1], part[:, 7], ipart[:, 1])
         out[:, 8] += part[:, 8]
         ints[:, 2:4] += ipart[:, 2:4]
-    return (fout[:, :6], fout[:, 6], fout[:, 7], iout[:, 2], fout[:, 8], iout[:, 0],
-            iout[:, 1], iout[:, 3])
+    return _columns(fout, iout[:, [2, 0, 1, 3]])
+
+
+def _columns(fout, iout):
+    """
+    The outputs of dense_sums as contiguous columns.
+
+    fout (C, 9) as kernels/face_sums.py; iout (C, 4): detached count, faces of max Cp and
+    of max sin(theta), floored count.
+    """
+    fout = fout.T.copy()
+    sums = np.ascontiguousarray(fout[:6].T)
+    count, cp_face, sin_face, floored = iout.T.copy()
+    return sums, fout[6], fout[7], count, fout[8], cp_face, sin_face, floored
