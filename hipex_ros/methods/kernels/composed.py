@@ -89,12 +89,12 @@ def lit_law(k, impact, table, lit_s, n_lit, lit_cp, lit_detached):
 
 
 @njit(inline="always", error_model="numpy")
-def dark_law(k, kind, pm_table, dark_s, n_dark, dark_cp, work_a, work_b):
+def dark_law(k, kind, pm_table, dark_s, n_dark, dark_cp, work_a, work_b, work_i):
     """
     Shadow Cp of the n_dark leeward faces dark_s (kind CONSTANT or EXPANSION) into dark_cp.
 
-    work_a, work_b (n,): workspace.  Returns the floored count and the number of faces
-    within 1e-12 of nu_max (the numpy law decides them).
+    work_a, work_b (n,) float, work_i (n,) int: workspace.  Returns the floored count and
+    the number of faces within 1e-12 of nu_max (the numpy law decides them).
     """
     if kind == CONSTANT:
         value = k[SHADOW]
@@ -102,7 +102,7 @@ def dark_law(k, kind, pm_table, dark_s, n_dark, dark_cp, work_a, work_b):
             dark_cp[j] = value
     elif kind == EXPANSION:
         return pm.shadow_cp(dark_s, n_dark, k[SHADOW + 1:], pm_table, k[12], dark_cp,
-                            work_a, work_b)
+                            work_a, work_b, work_i)
     return 0, 0
 
 
@@ -147,9 +147,9 @@ def block_kernel(sin_theta, consts, areas, impact, kind, table, pm_table, cp, co
             cp_row[lit_face[j]] = lit_cp[j]
         count[c] = hits
         area[c] = wedge._masked_sum(lit_area[:n_lit], lit_detached[:n_lit]) if hits else 0.0
-        # (lit_cp, lit_area are free again: the workspace of the expansion)
+        # (lit_cp, lit_area, lit_face are free again: the workspace of the expansion)
         floored[c], nu_edges[c] = dark_law(k, kind, pm_table, dark_s, n_dark, dark_cp, lit_cp,
-                                           lit_area)
+                                           lit_area, lit_face)
         for j in range(n_dark):
             cp_row[dark_face[j]] = dark_cp[j]
 

@@ -139,7 +139,7 @@ def _detached_area(areas, f0, lit_face, lit_detached, n_lit):
 @njit_distinct(error_model="numpy", fastmath={"contract"})  # a * b + c: one FMA
 def block_sums(direction, normals_t, loads_t, areas, f0, f1, consts, impact, kind, table,
                pm_table, zero_in_shadow, fout, iout, s_row, cp_rows, lit_s, lit_face, lit_cp,
-               lit_detached, dark_s, dark_face, dark_cp, work_a, work_b):
+               lit_detached, dark_s, dark_face, dark_cp, work_a, work_b, work_i):
     """
     The sums of c conditions over the faces f0..f1 (module docstring), into fout and iout.
 
@@ -179,7 +179,8 @@ def block_sums(direction, normals_t, loads_t, areas, f0, f1, consts, impact, kin
             _sin_row(dx, dy, dz, normals_t, f0, n_face, s_row)
             top, top_face = first_max(s_row[:n_face])
         hits, edge = lit_law(k, impact, table, lit_s, n_lit, lit_cp, lit_detached)
-        floored, nu_edge = dark_law(k, kind, pm_table, dark_s, n_dark, dark_cp, work_a, work_b)
+        floored, nu_edge = dark_law(k, kind, pm_table, dark_s, n_dark, dark_cp, work_a, work_b,
+                                    work_i)
         for j in range(n_lit):  # scatter
             cp_row[lit_face[j]] = lit_cp[j]
         for j in range(n_dark):
@@ -240,7 +241,8 @@ def sums(impact: str, shadow: str, direction: np.ndarray, consts: np.ndarray,
     block_sums(np.ascontiguousarray(direction), normals_t, loads_t, areas, f0, f1, consts,
                code, kind, table, pm_table, bool(zero_in_shadow), fout, iout, work[0],
                np.empty((GROUP, n_face)), work[1], np.empty(n_face, dtype=np.int64),
-               *work[2:5], np.empty(n_face, dtype=np.int64), *work[5:])
+               *work[2:5], np.empty(n_face, dtype=np.int64), *work[5:],
+               np.empty(n_face, dtype=np.int64))
     return fout, iout
 
 

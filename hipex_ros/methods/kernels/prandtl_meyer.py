@@ -123,14 +123,16 @@ def _halley(b_work, theta_work, n_dark, b1, rk, q):
 
 
 @njit_distinct(error_model="numpy", fastmath={"contract"})
-def shadow_cp(dark_s, n_dark, k, table, gamma, out, theta_work, b_work):
+def shadow_cp(dark_s, n_dark, k, table, gamma, out, theta_work, b_work, live):
     """
     Prandtl-Meyer Cp of the n_dark leeward faces dark_s (< 0) of one condition, into out.
 
-    k: the condition's constants (N_CONSTANTS); theta_work, b_work (n,): workspace.  Returns
-    the number of faces floored at vacuum, those within EDGE of nu_max excluded, and the
-    number of the latter (`edge_nu`).  Three vectorized loops (start, Halley step,
-    pressure): one loop of all three runs at half the speed (register pressure).
+    k: the condition's constants (N_CONSTANTS); theta_work, b_work (n,) float and live (n,)
+    int: workspace.  Returns the number of faces floored at vacuum, those within EDGE of
+    nu_max excluded, and the number of the latter (`edge_nu`).  theta and the vacuum Cp of
+    every face (vectorized), then the faces not floored gathered (at high Mach most leeward
+    faces are floored), the start, Halley step and pressure on them (three vectorized
+    loops: one loop of all three runs at half the speed, register pressure), scattered.
     """
     b1, nu1, log_a, factor = k[0], k[1], k[2], k[3]
     rk2 = (gamma + 1.0) / (gamma - 1.0)
@@ -139,43 +141,51 @@ def shadow_cp(dark_s, n_dark, k, table, gamma, out, theta_work, b_work):
     top = (rk - 1.0) * (0.5 * math.pi)
     inv_top = 1.0 / top
     h = 0.5 * (gamma - 1.0)
-    power = gamma / (gamma - 1.0)
-    n_floored = n_edge = n_low = 0
-    for j in range(n_dark):  # the start b0 (module docstring); selects, no branch
+    n_floored = n_edge = 0
+    for j in range(n_dark):  # theta, the floored faces; selects, no branch
         theta = asin_pos(min(-dark_s[j], 1.0))
         nu2 = nu1 + theta  # as edge_nu
         near = abs(nu2 - top) <= EDGE * top
         n_floored += nu2 >= top and not near
         n_edge += near
-        z = min(nu2 * inv_top, 1.0 - 1.0e-12)
+        theta_work[j] = theta
+        out[j] = -factor  # the vacuum Cp (the faces not floored are overwritten)
+    n_live = 0
+    for j in range(n_dark):  # gather the faces not floored, in place (n_live <= j)
+        theta = theta_work[j]
+        nu2 = nu1 + theta
+        theta_work[n_live] = theta
+        live[n_live] = j
+        n_live += nu2 < top or abs(nu2 - top) <= EDGE * top
+    n_low = 0
+    for j in range(n_live):  # the start b0 (module docstring)
+        z = min((nu1 + theta_work[j]) * inv_top, 1.0 - 1.0e-12)
         n_low += z < LOW
         pos = math.sqrt(math.sqrt(z)) * N_TABLE
         i = min(int(pos), N_TABLE - 1)
         low = table[i]
         b_work[j] = (low + (pos - i) * (table[i + 1] - low)) / (1.0 - z)
-        theta_work[j] = theta
     for _ in range(1 if n_low == 0 else 3):  # near M = 1 the start is poorer: 3 steps
-        _halley(b_work, theta_work, n_dark, b1, rk, q)
+        _halley(b_work, theta_work, n_live, b1, rk, q)
     if gamma == 1.4:  # p2/p1 = x^3.5 = x^3 sqrt(x): one division and one root
-        _pressure(b_work, theta_work, n_dark, nu1, top, h, 1.0 + h * (1.0 + b1 * b1), 0.0,
-                  0.0, factor, True, out)
+        _pressure(b_work, live, n_live, h, 1.0 + h * (1.0 + b1 * b1), 0.0, 0.0, factor,
+                  True, out)
     else:
-        _pressure(b_work, theta_work, n_dark, nu1, top, h, 0.0, power, log_a, factor, False,
+        _pressure(b_work, live, n_live, h, 0.0, gamma / (gamma - 1.0), log_a, factor, False,
                   out)
     return n_floored, n_edge
 
 
 @njit(inline="always", error_model="numpy")
-def _pressure(b_work, theta_work, n_dark, nu1, top, h, big_a, power, log_a, factor, rational,
-              out):
+def _pressure(b_work, live, n_live, h, big_a, power, log_a, factor, rational, out):
     """
-    Cp of the faces of b_work, theta_work (n,) into out: vacuum where floored, else p2/p1.
+    Cp of the faces live[:n_live] (b = sqrt(M2^2 - 1) in b_work) into out, scattered.
 
     p2/p1 = x^(gamma/(gamma-1)), x = A / (1 + h M2^2), A = 1 + h M1^2 (isentropic, NACA
     1135 eq. 44): for gamma = 1.4 (`rational`, A given) x^3 sqrt(x), else exp(power
     (log A - log(1 + h M2^2))) (log A given).
     """
-    for j in range(n_dark):
+    for j in range(n_live):
         b = b_work[j]
         m2 = 1.0 + h * (1.0 + b * b)
         if rational:
@@ -183,9 +193,7 @@ def _pressure(b_work, theta_work, n_dark, nu1, top, h, big_a, power, log_a, fact
             p = x * x * x * math.sqrt(x)
         else:
             p = exp_neg(power * (log_a - log_pos(m2)))
-        nu2 = nu1 + theta_work[j]
-        beyond = nu2 >= top and abs(nu2 - top) > EDGE * top
-        out[j] = -factor if beyond else (p - 1.0) * factor
+        out[live[j]] = (p - 1.0) * factor
 
 
 @njit(error_model="numpy", fastmath={"contract"})  # as shadow_cp: the same bits
