@@ -17,7 +17,9 @@ face, with b = sqrt(M^2 - 1) and only arithmetic (kernels/vector_math.py):
   the error of b0 cubed, below rounding (three steps for a condition with faces below
   z = 1e-4, whose freestream is within about 2 % of M = 1);
 - p2/p1 = exp(gamma/(gamma - 1) (log A - log(1 + h M2^2))), A = 1 + h M1^2,
-  h = (gamma - 1)/2 (log A per condition, `constants`).
+  h = (gamma - 1)/2 (log A per condition, `constants`); for gamma = 1.4, x^3 sqrt(x),
+  x = A / (1 + h M2^2) (one division and one root).  These three steps run on the faces
+  not floored at vacuum only (at high Mach most leeward faces are).
 
 The numpy path converges nu2 = nu1 + theta, rounded once, so the two agree to p2/p1 within
 1e-13 absolute (Cp to 1e-12 relative except as theta -> 0, where that rounding of nu2 is the
