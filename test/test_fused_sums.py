@@ -82,9 +82,11 @@ def test_sin_theta_has_the_bits_of_blas():
 
 
 @pytest.mark.parametrize("model", MODELS)
-@pytest.mark.parametrize("n_cond, block", [(1, 1 << 16), (7, 1 << 16), (64, 500)])
-def test_fused_sums_equal_the_numpy_path(model, n_cond, block):
-    """Random conditions on a closed sphere (one block, several face and condition blocks)."""
+@pytest.mark.parametrize("n_cond, block, chunk", [(1, 1 << 16, face_sums.CHUNK),
+                                                  (7, 1 << 16, 300), (64, 500, face_sums.CHUNK)])
+def test_fused_sums_equal_the_numpy_path(monkeypatch, model, n_cond, block, chunk):
+    """Random conditions on a closed sphere (one block, face chunks, face and condition blocks)."""
+    monkeypatch.setattr(face_sums, "CHUNK", chunk)
     law = pressure_law(*model)
     mesh = to_mesh(trimesh.creation.icosphere(subdivisions=3, radius=0.5))
     loads, normals_t = face_loads(mesh, (0.1, -0.05, 0.02))
@@ -115,6 +117,23 @@ def test_ties_keep_the_first_face(model):
         fused, plain = _both(law, direction, mach, loads, normals_t, mesh.areas, block)
         _assert_same(fused, plain)
         assert np.all(fused[5] < len(tm.faces)) and np.all(fused[6] < len(tm.faces))
+
+
+@pytest.mark.parametrize("chunk", [face_sums.CHUNK, 100])
+def test_no_face_lit_gives_zero_at_the_steepest_face(monkeypatch, chunk):
+    """A plate seen from behind: max Cp 0 at the steepest (least leeward) face, as numpy's."""
+    monkeypatch.setattr(face_sums, "CHUNK", chunk)
+    tm = trimesh.creation.icosphere(subdivisions=3, radius=0.5)
+    keep = tm.triangles_center[:, 0] > 0.2  # a cap about +x, open
+    mesh = mesh_from_arrays(tm.vertices, tm.faces[keep], watertight=False,
+                            winding_consistent=True)
+    loads, normals_t = face_loads(mesh, (0.0, 0.0, 0.0))
+    direction = np.ascontiguousarray(wind_to_body(np.radians([0.0, 5.0, -3.0]),
+                                                  np.radians([0.0, 2.0, 1.0]))[:, :, 0])
+    fused, plain = _both(pressure_law("tangent-wedge"), -direction, np.array([5.0, 8, 12]),
+                         loads, normals_t, mesh.areas, 1 << 16)
+    _assert_same(fused, plain)
+    assert np.all(plain[1] == 0.0) and np.all(plain[5] == plain[6])
 
 
 @pytest.mark.parametrize("model", [MODELS[0], MODELS[2]])

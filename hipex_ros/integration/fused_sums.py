@@ -4,8 +4,8 @@ The face sums of a law with a compiled sums kernel: blocks with no conditions x 
 integration/forces.py `_dense_sums` forms sin(theta) = direction @ normals, Cp and Cp @ loads
 as (c, f) arrays per block; a law whose FusedLaw has `sums` (methods/kernels/face_sums.py)
 computes the same sums per condition in registers instead (docs/architecture.md).  The
-blocks span at most FACE_CHUNK faces, so that a block's face data and workspace stay in a
-core's L2 cache, and as many conditions as make SUM_ELEMENTS elements; they run on the
+blocks span FACE_CHUNK faces and as many conditions as make SUM_ELEMENTS elements (with
+few conditions, more faces); they run on the
 evaluation pool and are merged in face order, so that ties keep the first face as
 integration/extremes.py.  A condition the kernel flags (a face the numpy law decides)
 is recomputed on the block path of its law: its sin(theta) rows (`face_sums.sin_rows`, the
@@ -19,8 +19,8 @@ import numpy as np
 
 from hipex_ros.integration import extremes
 
-#: Faces per block at most: the face data (10 rows) and the workspace (11 rows) of 8192
-#: faces are 1.3 MiB, within a core's L2 cache.
+#: Faces per block where the conditions are many (the kernel takes a block's faces in
+#: chunks of 8192 itself, kernels/face_sums.py CHUNK, so that they stay in a core's L2).
 FACE_CHUNK = 8192
 #: Conditions x faces per block (about 1 ms of work): the per-block Python cost stays small.
 SUM_ELEMENTS = 1 << 18
@@ -50,7 +50,9 @@ def _blocks(n_cond, n_face, block_elements):
     """(c0, c1, f0, f1) of the blocks, face ranges outermost (the merge order)."""
     if n_cond * n_face <= SUM_ELEMENTS and n_face <= block_elements:
         return [(0, n_cond, 0, n_face)]  # (the live case: one call, no pool)
-    face_step = min(n_face, FACE_CHUNK, max(1024, block_elements))
+    # many conditions: FACE_CHUNK faces (their data serves every condition of the block from
+    # cache); few: more faces per block, so that a block is about SUM_ELEMENTS elements
+    face_step = min(n_face, max(1024, block_elements), max(FACE_CHUNK, SUM_ELEMENTS // n_cond))
     face_step = -(-n_face // -(-n_face // face_step))  # equal face blocks
     n_ranges = -(-n_face // face_step)
     cond_step = max(1, min(SUM_ELEMENTS // face_step, n_cond * n_ranges // MIN_BLOCKS))
@@ -109,6 +111,9 @@ def dense_sums(fused, direction, consts, zero_in_shadow, loads, normals_t, areas
         extremes.merge_max(out[:, 7], ints[:, 1], part[:, 7], ipart[:, 1])
         out[:, 8] += part[:, 8]
         ints[:, 2:4] += ipart[:, 2:4]
+    if zero_in_shadow:  # no positive Cp on any face: 0 at the steepest face of all
+        dark = ~(fout[:, 6] > 0.0)
+        iout[dark, 0] = iout[dark, 1]
     return _columns(fout, iout[:, [2, 0, 1, 3]])
 
 

@@ -33,6 +33,9 @@ from hipex_ros.methods.kernels import tangent_cone as cone
 
 #: Columns of the float outputs: the six load sums, max Cp, max sin(theta), detached area.
 N_FLOAT = 9
+#: Faces per chunk of `block_sums` at most: the face data (10 rows) and the workspace (15
+#: rows) of 8192 faces are 1.6 MiB, within a core's L2 cache.
+CHUNK = 8192
 #: Conditions whose load sums share one read of the loads (`_load_sums_4`).
 GROUP = 4
 #: Columns of the int outputs: face of max Cp, face of max sin(theta), detached count,
@@ -74,7 +77,7 @@ def sin_rows(direction: np.ndarray, normals_t: np.ndarray, f0: int, f1: int) -> 
 
 @njit(error_model="numpy", fastmath={"reassoc", "nsz", "contract"})
 def _load_sums(cp, loads_t, f0, n_face, out):
-    """out[0:6] = sum of cp[:n_face] loads_t[:, f0:f0 + n_face] (reassociated: vectorized)."""
+    """out[0:6] += sum of cp[:n_face] loads_t[:, f0:f0 + n_face] (reassociated: vectorized)."""
     t0 = t1 = t2 = t3 = t4 = t5 = 0.0
     for f in range(n_face):
         value, i = cp[f], f0 + f
@@ -84,12 +87,17 @@ def _load_sums(cp, loads_t, f0, n_face, out):
         t3 += value * loads_t[3, i]
         t4 += value * loads_t[4, i]
         t5 += value * loads_t[5, i]
-    out[0], out[1], out[2], out[3], out[4], out[5] = t0, t1, t2, t3, t4, t5
+    out[0] += t0
+    out[1] += t1
+    out[2] += t2
+    out[3] += t3
+    out[4] += t4
+    out[5] += t5
 
 
 @njit(error_model="numpy", fastmath={"reassoc", "nsz", "contract"})
 def _load_sums_4(cp, loads_t, f0, n_face, out):
-    """`_load_sums` of the GROUP = 4 rows of cp (4, f) into out (4, N_FLOAT): one read of loads."""
+    """`_load_sums` of the GROUP = 4 rows of cp (4, f) into out (4, N_FLOAT): one loads read."""
     a0 = a1 = a2 = a3 = a4 = a5 = b0 = b1 = b2 = b3 = b4 = b5 = 0.0
     c0 = c1 = c2 = c3 = c4 = c5 = d0 = d1 = d2 = d3 = d4 = d5 = 0.0
     for f in range(n_face):
@@ -121,10 +129,12 @@ def _load_sums_4(cp, loads_t, f0, n_face, out):
         d3 += t * l3
         d4 += t * l4
         d5 += t * l5
-    out[0, 0], out[0, 1], out[0, 2], out[0, 3], out[0, 4], out[0, 5] = a0, a1, a2, a3, a4, a5
-    out[1, 0], out[1, 1], out[1, 2], out[1, 3], out[1, 4], out[1, 5] = b0, b1, b2, b3, b4, b5
-    out[2, 0], out[2, 1], out[2, 2], out[2, 3], out[2, 4], out[2, 5] = c0, c1, c2, c3, c4, c5
-    out[3, 0], out[3, 1], out[3, 2], out[3, 3], out[3, 4], out[3, 5] = d0, d1, d2, d3, d4, d5
+    for k, (a, b, c, d) in enumerate(((a0, b0, c0, d0), (a1, b1, c1, d1), (a2, b2, c2, d2),
+                                      (a3, b3, c3, d3), (a4, b4, c4, d4), (a5, b5, c5, d5))):
+        out[0, k] += a
+        out[1, k] += b
+        out[2, k] += c
+        out[3, k] += d
 
 
 @njit(error_model="numpy", fastmath={"reassoc", "nsz"})
@@ -146,61 +156,90 @@ def block_sums(direction, normals_t, loads_t, areas, f0, f1, consts, impact, kin
     direction (c, 3) the airspeed directions, normals_t (3, F), loads_t (6, F) the rows of
     [n A, r x n A], areas (F,); consts (c, composed.N_CONSTANTS), impact, kind, table and
     pm_table as composed.block_kernel.  Out: fout (c, N_FLOAT), iout (c, N_INT) (faces as
-    mesh indices).  The workspace (f1 - f0,), cp_rows (GROUP, f1 - f0), is passed in,
-    distinct arrays.
+    mesh indices).  The faces are taken in chunks of the workspace's length (n,), cp_rows
+    (GROUP, n): each chunk's face data serves all the conditions (kept in cache); the
+    workspace is passed in, distinct arrays.
     """
-    n_face, n_cond = f1 - f0, direction.shape[0]
+    n_cond, chunk = direction.shape[0], s_row.shape[0]
     for c in range(n_cond):
-        g = c % GROUP
-        cp_row = cp_rows[g]
-        k = consts[c]
-        dx, dy, dz = direction[c, 0], direction[c, 1], direction[c, 2]
-        cp_row[:n_face] = 0.0
-        n_lit = n_dark = 0
-        if kind == ZERO:
-            for f in range(n_face):  # sin theta, gathered (store always, advance if lit)
-                s = _sin(dx, dy, dz, normals_t, f0 + f)
-                lit_s[n_lit] = s
-                lit_face[n_lit] = f
-                n_lit += s > 0.0
-        else:
-            for f in range(n_face):  # (advance if lit / leeward)
-                s = _sin(dx, dy, dz, normals_t, f0 + f)
-                lit_s[n_lit] = s
-                lit_face[n_lit] = f
-                n_lit += s > 0.0
-                dark_s[n_dark] = s
-                dark_face[n_dark] = f
-                n_dark += s < 0.0
-        if n_lit:  # the steepest face is lit: the first of the largest lit sin(theta)
-            top, where = first_max(lit_s[:n_lit])
-            top_face = lit_face[where]
-        else:
-            _sin_row(dx, dy, dz, normals_t, f0, n_face, s_row)
-            top, top_face = first_max(s_row[:n_face])
-        hits, edge = lit_law(k, impact, table, lit_s, n_lit, lit_cp, lit_detached)
-        floored, nu_edge = dark_law(k, kind, pm_table, dark_s, n_dark, dark_cp, work_a, work_b,
-                                    work_i)
-        for j in range(n_lit):  # scatter
-            cp_row[lit_face[j]] = lit_cp[j]
-        for j in range(n_dark):
-            cp_row[dark_face[j]] = dark_cp[j]
-        out = fout[c]
-        if zero_in_shadow:  # the largest lit Cp, else 0 at the steepest face
-            best, where = first_max(lit_cp[:n_lit])
-            best_face = lit_face[where] if best > 0.0 else top_face
-            best = best if best > 0.0 else 0.0
-        else:
-            best, best_face = first_max(cp_row[:n_face])
-        out[6], out[7] = best, top
-        out[8] = _detached_area(areas, f0, lit_face, lit_detached, n_lit) if hits else 0.0
-        iout[c, 0], iout[c, 1] = f0 + best_face, f0 + top_face
-        iout[c, 2], iout[c, 3], iout[c, 4] = hits, floored, edge > 0 or nu_edge > 0
-        if g == GROUP - 1:  # the load sums of the group's GROUP conditions
-            _load_sums_4(cp_rows, loads_t, f0, n_face, fout[c - g:c + 1])
-        elif c == n_cond - 1:  # the last, partial group
-            for h in range(g + 1):
-                _load_sums(cp_rows[h], loads_t, f0, n_face, fout[c - g + h])
+        fout[c, :6] = 0.0
+        fout[c, 6] = fout[c, 7] = -np.inf
+        fout[c, 8] = 0.0
+        iout[c, :] = 0
+    for g0 in range(f0, f1, chunk):
+        n_face = min(f1, g0 + chunk) - g0
+        for c in range(n_cond):
+            _condition_chunk(direction[c], consts[c], normals_t, areas, g0, n_face, impact,
+                             kind, table, pm_table, zero_in_shadow, fout[c], iout[c], s_row,
+                             cp_rows[c % GROUP], lit_s, lit_face, lit_cp, lit_detached,
+                             dark_s, dark_face, dark_cp, work_a, work_b, work_i)
+            g = c % GROUP
+            if g == GROUP - 1:  # the load sums of the group's GROUP conditions
+                _load_sums_4(cp_rows, loads_t, g0, n_face, fout[c - g:c + 1])
+            elif c == n_cond - 1:  # the last, partial group
+                for h in range(g + 1):
+                    _load_sums(cp_rows[h], loads_t, g0, n_face, fout[c - g + h])
+    if zero_in_shadow:
+        for c in range(n_cond):  # no positive Cp: 0 at the steepest face
+            if not fout[c, 6] > 0.0:
+                fout[c, 6], iout[c, 0] = 0.0, iout[c, 1]
+
+
+@njit(inline="always", error_model="numpy")
+def _condition_chunk(d, k, normals_t, areas, g0, n_face, impact, kind, table, pm_table,
+                     zero_in_shadow, out, ints, s_row, cp_row, lit_s, lit_face, lit_cp,
+                     lit_detached, dark_s, dark_face, dark_cp, work_a, work_b, work_i):
+    """
+    One condition (direction d, constants k) on the faces g0..g0 + n_face: Cp into cp_row.
+
+    Merges its largest sin(theta) and Cp (the earlier face on ties), detached count and
+    area, floored count and flag into out (N_FLOAT,) and ints (N_INT,).
+    """
+    dx, dy, dz = d[0], d[1], d[2]
+    cp_row[:n_face] = 0.0
+    n_lit = n_dark = 0
+    if kind == ZERO:
+        for f in range(n_face):  # sin theta, gathered (store always, advance if lit)
+            s = _sin(dx, dy, dz, normals_t, g0 + f)
+            lit_s[n_lit] = s
+            lit_face[n_lit] = f
+            n_lit += s > 0.0
+    else:
+        for f in range(n_face):  # (advance if lit / leeward)
+            s = _sin(dx, dy, dz, normals_t, g0 + f)
+            lit_s[n_lit] = s
+            lit_face[n_lit] = f
+            n_lit += s > 0.0
+            dark_s[n_dark] = s
+            dark_face[n_dark] = f
+            n_dark += s < 0.0
+    if n_lit:  # the steepest face is lit: the first of the largest lit sin(theta)
+        top, where = first_max(lit_s[:n_lit])
+        top_face = lit_face[where]
+    else:
+        _sin_row(dx, dy, dz, normals_t, g0, n_face, s_row)
+        top, top_face = first_max(s_row[:n_face])
+    hits, edge = lit_law(k, impact, table, lit_s, n_lit, lit_cp, lit_detached)
+    floored, nu_edge = dark_law(k, kind, pm_table, dark_s, n_dark, dark_cp, work_a, work_b,
+                                work_i)
+    for j in range(n_lit):  # scatter
+        cp_row[lit_face[j]] = lit_cp[j]
+    for j in range(n_dark):
+        cp_row[dark_face[j]] = dark_cp[j]
+    if zero_in_shadow:  # the largest lit Cp (block_sums: 0 where none is positive)
+        best, where = first_max(lit_cp[:n_lit])
+        best_face = lit_face[where] if n_lit else 0
+    else:
+        best, best_face = first_max(cp_row[:n_face])
+    if best > out[6]:
+        out[6], ints[0] = best, g0 + best_face
+    if top > out[7]:
+        out[7], ints[1] = top, g0 + top_face
+    if hits:
+        out[8] += _detached_area(areas, g0, lit_face, lit_detached, n_lit)
+    ints[2] += hits
+    ints[3] += floored
+    ints[4] |= edge > 0 or nu_edge > 0
 
 
 def sums(impact: str, shadow: str, direction: np.ndarray, consts: np.ndarray,
@@ -229,7 +268,7 @@ def sums(impact: str, shadow: str, direction: np.ndarray, consts: np.ndarray,
         The law's Cp is 0 in shadow (registry.Method).
 
     """
-    n_cond, n_face = direction.shape[0], f1 - f0
+    n_cond, n_face = direction.shape[0], min(f1 - f0, CHUNK)
     gamma = float(consts[0, 12])
     code = composed.impact_code(impact)
     kind = composed.shadow_kind(shadow)
