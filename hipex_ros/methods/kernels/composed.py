@@ -6,7 +6,7 @@ One pass per condition over a block of faces, as kernels/tangent_wedge.py: the l
 shadow law, faces at sin theta = 0 Cp = 0.  The numpy definitions (methods/compose.py over
 methods/tangent_wedge.py, tangent_cone.py, detachment.py, shadow.py) are what this computes:
 
-- impact: the tangent-wedge weak shock (kernels/tangent_wedge.py `_attached_cp`), the
+- impact: the tangent-wedge weak shock (kernels/tangent_wedge.py `wedge_cp`), the
   tangent-cone table (kernels/tangent_cone.py `cone_cp`) or Cp = k sin^2 theta (newtonian,
   modified-newtonian: the registered k, no detachment);
 - beyond detachment, either rule as one expression: Cp* + (Cp,max - Cp*) clip((sin^2 theta -
@@ -33,7 +33,6 @@ from hipex_ros.methods.kernels.distinct import njit_distinct
 from hipex_ros.methods.kernels import prandtl_meyer as pm
 from hipex_ros.methods.kernels import tangent_cone as cone
 from hipex_ros.methods.kernels import tangent_wedge as wedge
-from hipex_ros.methods.kernels.tangent_wedge import _attached_cp
 from hipex_ros.methods.registry import get_method
 from hipex_ros.methods.shadow import get_shadow, prandtl_meyer_shadow, SHADOWS
 
@@ -60,16 +59,8 @@ def lit_law(k, impact, table, lit_s, n_lit, lit_cp, lit_detached):
     cp_star, s2, inv_den = k[RULE], k[RULE + 1], k[RULE + 2]
     edge = hits = 0
     if impact == WEDGE:
-        scale, half, e, m2m1, c4, c0, factor = k[0], k[1], k[2], k[3], k[4], k[5], k[7]
-        for j in range(n_lit):  # vectorized: selects, no branch
-            s = lit_s[j]
-            attached = _attached_cp(min(s, s_hi), scale, half, e, m2m1, c4, c0, factor)
-            beyond = s > s_hi
-            edge += s >= s_lo and not beyond
-            hits += beyond
-            rule = cp_star + (cp_max - cp_star) * min(max((s * s - s2) * inv_den, 0.0), 1.0)
-            lit_cp[j] = rule if beyond else attached
-            lit_detached[j] = 1.0 if beyond else 0.0
+        hits, edge = wedge.wedge_cp(k, cp_star, s2, inv_den, lit_s, n_lit, lit_cp,
+                                    lit_detached)
     elif impact == SIN2:  # Cp = k sin^2 theta, k in the Cp,max column; no detachment
         for j in range(n_lit):
             s = lit_s[j]

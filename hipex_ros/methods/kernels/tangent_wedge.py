@@ -159,6 +159,32 @@ def _attached_cp(s, scale, half, e, m2m1, c4, c0, factor):
     return (c4 * v4 / (n2 * m2m1 + 4.0 * v4) + c0 - 1.0) * factor
 
 
+@njit(inline="always", error_model="numpy")
+def wedge_cp(k, cp_star, s2, inv_den, lit_s, n_lit, lit_cp, lit_detached):
+    """
+    Tangent-wedge Cp of the n_lit lit faces lit_s of one condition (constants k) into lit_cp.
+
+    Beyond detachment (s > sin(theta_max)) the rule Cp* + (Cp,max - Cp*) clip((s^2 - s2)
+    inv_den, 0, 1) (methods/detachment.py; Cp* = s2 = 0, inv_den = 1: Cp,max sin^2 theta),
+    lit_detached 1.0.  Returns the detached count and the number of faces within 1e-9 of
+    sin(theta_max) left attached and not counted (the numpy law decides them).  One
+    vectorized loop: selects, no branch.
+    """
+    scale, half, e, m2m1, c4, c0, factor = k[0], k[1], k[2], k[3], k[4], k[5], k[7]
+    cp_max, s_lo, s_hi = k[8], k[9], k[10]
+    edge = hits = 0
+    for j in range(n_lit):
+        s = lit_s[j]
+        attached = _attached_cp(min(s, s_hi), scale, half, e, m2m1, c4, c0, factor)
+        beyond = s > s_hi
+        edge += s >= s_lo and not beyond
+        hits += beyond
+        rule = cp_star + (cp_max - cp_star) * min(max((s * s - s2) * inv_den, 0.0), 1.0)
+        lit_cp[j] = rule if beyond else attached
+        lit_detached[j] = 1.0 if beyond else 0.0
+    return hits, edge
+
+
 @njit(error_model="numpy", fastmath={"reassoc", "nsz"})
 def _masked_sum(values, mask):
     """Sum of `values` (n,) where `mask` (n,) is 1.0 (reassociated: vectorized)."""
@@ -185,9 +211,6 @@ def cp_block(sin_theta, consts, areas, cp, count, area, edges):
     lit_cp = np.empty(n_face)
     lit_detached = np.empty(n_face)
     for c in range(n_cond):
-        k = consts[c]
-        scale, half, e, m2m1, c4, c0, factor = k[0], k[1], k[2], k[3], k[4], k[5], k[7]
-        cp_max, s_lo, s_hi = k[8], k[9], k[10]
         srow, cp_row = sin_theta[c], cp[c]
         n_lit = 0
         for f in range(n_face):  # gather the lit faces (store always, advance if lit)
@@ -197,15 +220,8 @@ def cp_block(sin_theta, consts, areas, cp, count, area, edges):
             lit_area[n_lit] = areas[f]
             n_lit += s > 0.0
             cp_row[f] = 0.0
-        edge = hits = 0
-        for j in range(n_lit):  # vectorized: selects, no branch
-            s = lit_s[j]
-            attached = _attached_cp(min(s, s_hi), scale, half, e, m2m1, c4, c0, factor)
-            beyond = s > s_hi
-            edge += s >= s_lo and not beyond
-            hits += beyond
-            lit_cp[j] = cp_max * (s * s) if beyond else attached
-            lit_detached[j] = 1.0 if beyond else 0.0
+        # beyond detachment Cp,max sin^2 theta (the rule of wedge_cp with Cp* = s2 = 0)
+        hits, edge = wedge_cp(consts[c], 0.0, 0.0, 1.0, lit_s, n_lit, lit_cp, lit_detached)
         for j in range(n_lit):  # scatter
             cp_row[lit_face[j]] = lit_cp[j]
         count[c] = hits
