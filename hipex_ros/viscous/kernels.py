@@ -10,8 +10,8 @@ recovery and reference temperatures and the flat plate (reference_temperature), 
 radiative-equilibrium wall (wall_temperature).  The loops over faces are branch-free and use
 only +, *, /, sqrt and selects, so that the compiler runs them in SIMD lanes:
 
-- the weak root takes cos(acos(x)/3) from methods.kernels.tangent_wedge.cos_third (a
-  polynomial polished by Newton, to rounding), tan(asin s) = s / cos theta;
+- the weak root is the tangent-wedge kernel's (methods.kernels.tangent_wedge.weak_w2: W^2
+  with one division and two roots, cos(acos(x)/3) by a polynomial polished by Newton);
 - log10, the Schultz-Grunow power and the isentrope's power come from log_pos and exp_neg,
   Lees' angle phi = acos(sin theta) from atan2_pos (methods.kernels.vector_math);
 - both branches of every choice (laminar or turbulent, attached or detached, nose or plate)
@@ -34,12 +34,11 @@ import numpy as np
 
 from hipex_ros.methods.kernels import njit
 from hipex_ros.methods.kernels.distinct import njit_distinct
-from hipex_ros.methods.kernels.tangent_wedge import cos_third
+from hipex_ros.methods.kernels.tangent_wedge import weak_w2
 from hipex_ros.methods.kernels.vector_math import atan2_pos, exp_neg, log_pos
 from hipex_ros.viscous.stagnation import G_SERIES, SERIES_PHI
 from hipex_ros.viscous.wall_temperature import NEWTON_STEPS, OUTER_PASSES
 
-_THIRD = 1.0 / 3.0
 _INV_LN10 = 1.0 / math.log(10.0)
 #: Columns of the per-condition table (viscous.stagnation_kernel.condition_table).
 (MACH, TEMPERATURE, PRESSURE, LEAD, LENGTH, NOSE_R2, STAG_H, STAG_WALL, STAG_T0, STAG_P0,
@@ -55,27 +54,6 @@ N_OUT = 9
 
 
 @njit(inline="always", error_model="numpy")
-def weak_w(s, scale, half, e):
-    """
-    W = 2 cot(beta) / sqrt(M^2 - 1) of the weak shock at sin theta = s in [0, 1).
-
-    oblique_shock._weak_root's steps multiplied through by q = cos theta, as
-    methods.kernels.tangent_wedge._attached_cp: s = 0 gives the Mach wave, W = 2.
-    """
-    a = scale * s
-    q2 = 1.0 - s * s
-    q = math.sqrt(q2)
-    a2 = a * a
-    big_r2 = a2 + q2 * _THIRD
-    big_r = math.sqrt(big_r2)
-    x = min(a * (a2 + half * q2) / (big_r * big_r2), 1.0)
-    inv = 1.0 / (2.0 * big_r * cos_third(x) + a)
-    p = e * a * inv
-    total = (p + 1.0) * q * inv
-    return total + math.sqrt(max(total * total - p * 4.0, 0.0))
-
-
-@njit(inline="always", error_model="numpy")
 def _attached(s, k):
     """
     p_e/p_inf, T_e/T_inf and M_e behind the weak shock at sin theta = s (edge_state).
@@ -84,8 +62,8 @@ def _attached(s, k):
     ratios 1 and M_e = M to rounding, as the numpy path.
     """
     m, g, scale, half, e, m2m1, s_hi, four_m2, k_p, gm1, gp1, cp_term, p_scale, t0_t, expo = k
-    w = weak_w(min(max(s, 0.0), s_hi), scale, half, e)
-    mn2 = four_m2 / (w * w * m2m1 + 4.0)
+    n2, v4 = weak_w2(min(max(s, 0.0), s_hi), scale, half, e)   # W^2 = n2 / v4
+    mn2 = four_m2 * v4 / (n2 * m2m1 + 4.0 * v4)
     ratio_p = (mn2 - 1.0) * k_p + 1.0
     t2 = gm1 * mn2 + 2.0
     mach2 = (2.0 * g) * mn2 - gm1

@@ -129,18 +129,18 @@ def cos_third(x):
 
 
 @njit(inline="always", error_model="numpy")
-def _attached_cp(s, scale, half, e, m2m1, c4, c0, factor):
+def weak_w2(s, scale, half, e):
     """
-    Tangent-wedge Cp of the weak attached shock at sin theta = s, 0 <= s < 1.
+    (W V^2)^2 and V^4 of the weak attached shock at sin theta = s, 0 <= s < 1: W^2 = n2 / v4.
 
     _weak_root's steps with tan theta = s / q, q = sqrt(1 - s^2), and sigma = a / q,
     a = scale s, multiplied through by q: r = R / q with R^2 = a^2 + q^2 / 3,
     -z = a (a^2 + (1+e)/2 q^2) / R^3, v = V / q with V = 2 R cos(acos(-z)/3) + a, so that
-    P = e a / V and S = (1 + P) q / V; W = S + sqrt(S^2 - 4 P) and p2/p1 as
-    _pressure_from_w.  Multiplied through by V^4: with X = (V + e a)^2 q^2 and
-    D = X - 4 e a V^3 (= V^4 (S^2 - 4 P)), (W V^2)^2 = X + D + 2 sqrt(X D) (a sum of
-    non-negative terms), so that q and sqrt(S^2 - 4 P) are one square root and 1 / V
-    goes: two divisions and two square roots, the units these loops wait on.
+    P = e a / V and S = (1 + P) q / V; W = S + sqrt(S^2 - 4 P).  Multiplied through by
+    V^4: with X = (V + e a)^2 q^2 and D = X - 4 e a V^3 (= V^4 (S^2 - 4 P)),
+    (W V^2)^2 = X + D + 2 sqrt(X D) (a sum of non-negative terms), so that q and
+    sqrt(S^2 - 4 P) are one square root and 1 / V goes: one division and two square roots,
+    the units these loops wait on.  s = 0 gives the Mach wave, W = 2.
     """
     a = scale * s
     q2 = 1.0 - s * s
@@ -155,7 +155,18 @@ def _attached_cp(s, scale, half, e, m2m1, c4, c0, factor):
     v2 = v * v
     d = max(big_x - 4.0 * ea * v2 * v, 0.0)                     # D
     n2 = (big_x + d) + 2.0 * math.sqrt(big_x * d)               # (W V^2)^2
-    v4 = v2 * v2
+    return n2, v2 * v2
+
+
+@njit(inline="always", error_model="numpy")
+def _attached_cp(s, scale, half, e, m2m1, c4, c0, factor):
+    """
+    Tangent-wedge Cp of the weak attached shock at sin theta = s, 0 <= s < 1.
+
+    W^2 = n2 / v4 of `weak_w2`, then p2/p1 as _pressure_from_w: two divisions and two
+    square roots in all.
+    """
+    n2, v4 = weak_w2(s, scale, half, e)
     return (c4 * v4 / (n2 * m2m1 + 4.0 * v4) + c0 - 1.0) * factor
 
 
