@@ -25,9 +25,17 @@ from hipex_ros.viscous.wall_temperature import STEFAN_BOLTZMANN
 #: An evaluation of this many conditions x faces (about 0.15 s on the numpy path) uses the
 #: kernel when the call leaves it open (compiled None).
 LOAD_ELEMENTS = 1 << 19
-#: Conditions x faces per block of the kernel (a few ms each, so that evaluate's worker
-#: threads share even one condition on a mesh of 16 k faces).
+#: Conditions x faces per block of the kernel: at least this many (under a millisecond, so
+#: that evaluate's worker threads share even one condition on a mesh of 16 k faces) ...
 BLOCK_ELEMENTS = 1 << 13
+#: ... and at least 1/BLOCKS_PER_EVALUATION of the evaluation, up to the numpy path's block
+#: size (the Python work around a block, about 0.1 ms, then stays below 2 % of the kernel's).
+BLOCKS_PER_EVALUATION = 8
+
+
+def block_elements(elements: int, largest: int) -> int:
+    """Conditions x faces per block of an evaluation of `elements` (numpy path's: largest)."""
+    return min(largest, max(BLOCK_ELEMENTS, elements // BLOCKS_PER_EVALUATION))
 
 #: No faces within 1e-9 of sin(theta_max) (the common case of face_block's band lists).
 _NO_FACES = np.zeros(0, dtype=np.int64)

@@ -48,6 +48,9 @@ N_CONDITION = 24
 #: turbulent, c_h = Pr^(-2/3) gamma R / (gamma - 1), transition Re, eps sigma, the fixed
 #: wall temperature (NaN: radiative equilibrium).
 N_SCALARS = 10
+#: Faces per chunk of `face_block`: its 13 scratch arrays and the chunk's inputs stay in a
+#: core's L2 cache.
+CHUNK = 2048
 #: Columns of the output of `face_block`: force (3), moment (3), max flux, max wall, the
 #: count of faces within 1e-9 of sin(theta_max).
 N_OUT = 9
@@ -228,81 +231,100 @@ def face_block(table, sin_theta, faces, sc, band_rows, band_cols, band_attached,
     1e-9 of sin(theta_max).
     """
     g = sc[0]
-    n = sin_theta.shape[1]
-    cx, cy, cz, c2 = faces[0], faces[1], faces[2], faces[3]
-    pe, te, me = np.empty(n), np.empty(n), np.empty(n)
-    flux_, wall_, w_, ws_ = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-    nose_, nose_h_, nose_s = np.empty(n), np.empty(n), np.empty(n)
-    nose_list = np.empty(n, dtype=np.int64)
+    n_all = sin_theta.shape[1]
+    size = min(n_all, CHUNK)
+    pe_, te_, me_ = np.empty(size), np.empty(size), np.empty(size)
+    flux_, wall_, w_, ws_ = np.empty(size), np.empty(size), np.empty(size), np.empty(size)
+    nose_, nose_h_, nose_s = np.empty(size), np.empty(size), np.empty(size)
+    nose_list = np.empty(size, dtype=np.int64)
     sums = np.empty(10)
+    totals = np.empty(10)
     band = 0
     for i in range(table.shape[0]):
         cond = table[i]
         s_lo, s_hi = cond[S_LO], cond[S_HI]
-        srow = sin_theta[i]
         k = _edge_constants(cond, g)
         m = cond[MACH]
         sx, sy, sz = 2.0 * cond[SX], 2.0 * cond[SY], 2.0 * cond[SZ]
         nose_r2, s2, stag_h = cond[NOSE_R2], cond[S2], cond[STAG_H]
-        edges = 0
-        top = -1.0
-        for q in range(n):  # the nose region (vectorized)
-            s = srow[q]
-            top = max(top, s)
-            edges += (s >= s_lo) & (s <= s_hi)
-            distance2 = c2[q] - (sx * cx[q] + sy * cy[q] + sz * cz[q]) + s2
-            nose_[q] = 1.0 if (s > 0.0) & (distance2 < nose_r2) else 0.0
-        if top <= s_hi:  # no face beyond detachment: the weak shock alone (vectorized)
-            for q in range(n):
-                pe[q], te[q], me[q] = _attached(srow[q], k)
-        else:
-            for q in range(n):  # both states, one selected (vectorized)
-                s = srow[q]
-                pe[q], te[q], me[q] = _edge(s, s <= s_hi, k)
+        inv = 1.0 / (g * m * m)
         while band < band_rows.shape[0] and band_rows[band] < i:
             band += 1
-        while band < band_rows.shape[0] and band_rows[band] == i:  # numpy's decisions
-            q = band_cols[band]
-            pe[q], te[q], me[q] = _edge(srow[q], band_attached[band], k)
-            band += 1
-        n_nose = 0
-        for q in range(n):  # gather the nose faces (store always, advance on a nose face)
-            nose_list[n_nose] = q
-            nose_s[n_nose] = srow[q]
-            n_nose += nose_[q] != 0.0
-            nose_h_[q] = 0.0
-        inv = 1.0 / (g * m * m)
-        for u in range(n_nose):  # Lees' distribution on the nose faces (vectorized)
-            s = nose_s[u]
-            cos_t = math.sqrt(1.0 - s * s)
-            nose_s[u] = _lees(atan2_pos(cos_t, s), cos_t, s, inv) * stag_h
-        for u in range(n_nose):  # scatter
-            nose_h_[nose_list[u]] = nose_s[u]
-        _boundary_layer(srow, pe, te, me, cx, cy, cz, nose_, nose_h_, flux_, wall_, w_, ws_,
-                        cond, sc)
+        edges = 0
+        totals[:] = 0.0
+        max_q = max_t = -np.inf
+        for f0 in range(0, n_all, size):  # chunks of faces that stay in a core's L2
+            f1 = min(n_all, f0 + size)
+            n = f1 - f0
+            srow = sin_theta[i, f0:f1]
+            cx, cy, cz, c2 = faces[0, f0:f1], faces[1, f0:f1], faces[2, f0:f1], faces[3, f0:f1]
+            pe, te, me = pe_[:n], te_[:n], me_[:n]
+            top = -1.0
+            for q in range(n):  # the nose region (vectorized)
+                s = srow[q]
+                top = max(top, s)
+                edges += (s >= s_lo) & (s <= s_hi)
+                distance2 = c2[q] - (sx * cx[q] + sy * cy[q] + sz * cz[q]) + s2
+                nose_[q] = 1.0 if (s > 0.0) & (distance2 < nose_r2) else 0.0
+            if top <= s_hi:  # no face beyond detachment: the weak shock alone (vectorized)
+                for q in range(n):
+                    pe[q], te[q], me[q] = _attached(srow[q], k)
+            else:
+                for q in range(n):  # both states, one selected (vectorized)
+                    s = srow[q]
+                    pe[q], te[q], me[q] = _edge(s, s <= s_hi, k)
+            while (band < band_rows.shape[0] and band_rows[band] == i
+                   and band_cols[band] < f1):  # numpy's decisions
+                q = band_cols[band] - f0
+                pe[q], te[q], me[q] = _edge(srow[q], band_attached[band], k)
+                band += 1
+            n_nose = 0
+            for q in range(n):  # gather the nose faces (store always, advance on a nose one)
+                nose_list[n_nose] = q
+                nose_s[n_nose] = srow[q]
+                n_nose += nose_[q] != 0.0
+                nose_h_[q] = 0.0
+            for u in range(n_nose):  # Lees' distribution on the nose faces (vectorized)
+                s = nose_s[u]
+                cos_t = math.sqrt(1.0 - s * s)
+                nose_s[u] = _lees(atan2_pos(cos_t, s), cos_t, s, inv) * stag_h
+            for u in range(n_nose):  # scatter
+                nose_h_[nose_list[u]] = nose_s[u]
+            _boundary_layer(srow, pe, te, me, cx, cy, cz, nose_[:n], nose_h_[:n], flux_[:n],
+                            wall_[:n], w_[:n], ws_[:n], cond, sc)
+            _weighted_sums(w_[:n], ws_[:n], faces[4:, f0:f1], sums)
+            for j in range(10):
+                totals[j] += sums[j]
+            max_q = _nan_max(max_q, np.max(flux_[:n]))
+            max_t = _nan_max(max_t, np.max(wall_[:n]))
         dx, dy, dz = cond[DX], cond[DY], cond[DZ]
-        _weighted_sums(w_, ws_, faces, sums)
         row = out[i]
         # force d sum(w A) - sum(w s n A); moment (sum w r A) x d - sum(w s r x n A)
-        row[0], row[1], row[2] = (dx * sums[0] - sums[1], dy * sums[0] - sums[2],
-                                  dz * sums[0] - sums[3])
-        row[3] = sums[5] * dz - sums[6] * dy - sums[7]
-        row[4] = sums[6] * dx - sums[4] * dz - sums[8]
-        row[5] = sums[4] * dy - sums[5] * dx - sums[9]
-        row[6] = np.max(flux_)
-        row[7] = np.max(wall_)
+        row[0], row[1], row[2] = (dx * totals[0] - totals[1], dy * totals[0] - totals[2],
+                                  dz * totals[0] - totals[3])
+        row[3] = totals[5] * dz - totals[6] * dy - totals[7]
+        row[4] = totals[6] * dx - totals[4] * dz - totals[8]
+        row[5] = totals[4] * dy - totals[5] * dx - totals[9]
+        row[6] = max_q
+        row[7] = max_t
         row[8] = edges
 
 
+@njit(inline="always", error_model="numpy")
+def _nan_max(a, b):
+    """The larger of a and b, NaN if either is (as np.max)."""
+    return a if a != a or a >= b else b
+
+
 @njit(error_model="numpy", fastmath={"reassoc", "nsz"})
-def _weighted_sums(w, ws, faces, sums):
+def _weighted_sums(w, ws, weights, sums):
     """Sums w A, ws n A (3), w r A (3), ws r x n A (3) of a block (reassociated: vectorized)."""
     n = w.shape[0]
     for k in range(10):
         total = 0.0
         values = w if k == 0 or 4 <= k <= 6 else ws
         for q in range(n):
-            total += values[q] * faces[4 + k, q]
+            total += values[q] * weights[k, q]
         sums[k] = total
 
 

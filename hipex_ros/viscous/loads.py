@@ -303,7 +303,7 @@ def viscous_sums(mesh, conditions, direction, settings, moment_ref_m, gamma=1.4,
     face_geometry = _face_geometry(mesh, moment_ref_m)
     kernels = compiled_path.kernel_module(settings, n_cond * n_face, compiled)
     if kernels is not None:  # smaller blocks: a single condition on a large mesh uses threads
-        block_elements = min(block_elements, compiled_path.BLOCK_ELEMENTS)
+        block_elements = compiled_path.block_elements(n_cond * n_face, block_elements)
     face_step = min(n_face, max(256, block_elements))
     face_step = -(-n_face // -(-n_face // face_step))  # equal face blocks, no small remainder
     cond_step = max(1, block_elements // face_step)
