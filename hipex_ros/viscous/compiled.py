@@ -37,6 +37,7 @@ def block_elements(elements: int, largest: int) -> int:
     """Conditions x faces per block of an evaluation of `elements` (numpy path's: largest)."""
     return min(largest, max(BLOCK_ELEMENTS, elements // BLOCKS_PER_EVALUATION))
 
+
 #: No faces within 1e-9 of sin(theta_max) (the common case of face_block's band lists).
 _NO_FACES = np.zeros(0, dtype=np.int64)
 _NO_DECISIONS = np.zeros(0, dtype=np.bool_)
