@@ -21,6 +21,11 @@ face, with b = sqrt(M^2 - 1) and only arithmetic (kernels/vector_math.py):
   x = A / (1 + h M2^2) (one division and one root).  These three steps run on the faces
   not floored at vacuum only (at high Mach most leeward faces are).
 
+The faces with |sin theta| >= sin(nu_max - nu1 + MARGIN nu_max) are floored (beyond the
+EDGE band: asin is within a few ulp, far below MARGIN) without their arcsine; theta and the
+floored test nu1 + theta >= nu_max run on the others only
+(test/test_prandtl_meyer_setaside.py).
+
 The numpy path converges nu2 = nu1 + theta, rounded once, so the two agree to p2/p1 within
 1e-13 absolute (Cp to 1e-12 relative except as theta -> 0, where that rounding of nu2 is the
 numpy path's own error; test/test_fused_laws.py).  Faces with nu2 within 1e-12 of nu_max
@@ -42,6 +47,8 @@ from hipex_ros.methods.kernels.vector_math import asin_pos, atan2_pos, exp_neg, 
 N_TABLE = 1024
 #: Relative band about nu_max left to the numpy law.
 EDGE = 1.0e-12
+#: Relative margin of the set-aside of the surely floored faces by sin theta (`shadow_cp`).
+MARGIN = 4.0 * EDGE
 #: Below this nu / nu_max (M2 -> 1, b ~ nu^(1/3)) the start is within 5e-4 only, not 3e-6:
 #: a condition with such faces takes three Halley steps.
 LOW = 1.0e-4
@@ -131,10 +138,11 @@ def shadow_cp(dark_s, n_dark, k, table, gamma, out, theta_work, b_work, live):
 
     k: the condition's constants (N_CONSTANTS); theta_work, b_work (n,) float and live (n,)
     int: workspace.  Returns the number of faces floored at vacuum, those within EDGE of
-    nu_max excluded, and the number of the latter (`edge_nu`).  theta and the vacuum Cp of
-    every face (vectorized), then the faces not floored gathered (at high Mach most leeward
-    faces are floored), the start, Halley step and pressure on them (three vectorized
-    loops: one loop of all three runs at half the speed, register pressure), scattered.
+    nu_max excluded, and the number of the latter (`edge_nu`).  The vacuum Cp of every face
+    and the faces not surely floored by sin theta gathered (module docstring), theta and
+    the floored test on them (vectorized; the few floored after all set aside), then the
+    start, Halley step and pressure (three vectorized loops: one loop of all three runs at
+    half the speed, register pressure; theta in the loop of the start, slower), scattered.
     """
     b1, nu1, log_a, factor = k[0], k[1], k[2], k[3]
     rk2 = (gamma + 1.0) / (gamma - 1.0)
@@ -143,22 +151,35 @@ def shadow_cp(dark_s, n_dark, k, table, gamma, out, theta_work, b_work, live):
     top = (rk - 1.0) * (0.5 * math.pi)
     inv_top = 1.0 / top
     h = 0.5 * (gamma - 1.0)
-    n_floored = n_edge = 0
-    for j in range(n_dark):  # theta, the floored faces; selects, no branch
-        theta = asin_pos(min(-dark_s[j], 1.0))
+    # Faces with |sin theta| >= s_hi are floored, beyond the EDGE band: nu1 + asin_pos(x)
+    # >= top + MARGIN - (rounding, ~1e-15) there; the others are tested as edge_nu does.
+    gap = top - nu1 + MARGIN * top
+    s_hi = math.sin(gap) if gap < 0.5 * math.pi else 2.0
+    n_cand = 0
+    for j in range(n_dark):  # the candidates (not surely floored), gathered
+        x = min(-dark_s[j], 1.0)
+        out[j] = -factor  # the vacuum Cp (the faces not floored are overwritten)
+        theta_work[n_cand] = x
+        live[n_cand] = j
+        n_cand += x < s_hi
+    n_floored = n_dark - n_cand
+    n_edge = n_over = 0
+    for j in range(n_cand):  # theta, the floored faces; selects, no branch
+        theta = asin_pos(theta_work[j])
         nu2 = nu1 + theta  # as edge_nu
         near = abs(nu2 - top) <= EDGE * top
-        n_floored += nu2 >= top and not near
+        n_over += nu2 >= top and not near
         n_edge += near
         theta_work[j] = theta
-        out[j] = -factor  # the vacuum Cp (the faces not floored are overwritten)
-    n_live = 0
-    for j in range(n_dark):  # gather the faces not floored, in place (n_live <= j)
-        theta = theta_work[j]
-        nu2 = nu1 + theta
-        theta_work[n_live] = theta
-        live[n_live] = j
-        n_live += nu2 < top or abs(nu2 - top) <= EDGE * top
+    n_live = n_cand
+    if n_over:  # candidates floored after all (within MARGIN of s_hi): set aside
+        n_live = 0
+        for j in range(n_cand):
+            nu2 = nu1 + theta_work[j]
+            theta_work[n_live] = theta_work[j]
+            live[n_live] = live[j]
+            n_live += nu2 < top or abs(nu2 - top) <= EDGE * top
+        n_floored += n_over
     n_low = 0
     for j in range(n_live):  # the start b0 (module docstring)
         z = min((nu1 + theta_work[j]) * inv_top, 1.0 - 1.0e-12)
