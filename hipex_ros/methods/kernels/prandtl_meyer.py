@@ -8,7 +8,8 @@ Cp = 2 (p2/p1 - 1) / (gamma M1^2), the vacuum Cp where nu2 >= nu_max (floored). 
 face, with b = sqrt(M^2 - 1) and only arithmetic (kernels/vector_math.py):
 
 - the start b0 from a table per gamma of w = b (1 - z) against v = z^(1/4), z = nu / nu_max
-  (1025 nodes, linear; w is smooth at both ends: b ~ z^(1/3) at M -> 1 and
+  (v by vector_math.quarter_root, within 3e-9: v w'(v) / w <= 1.9 adds 6e-9 to b0;
+  1025 nodes, linear; w is smooth at both ends: b ~ z^(1/3) at M -> 1 and
   b ~ (k - 1) / (nu_max - nu) at M -> infinity), within 6e-6 of b for z >= 1e-4 (M2 above
   about 1.02), 5e-4 down to z = 1e-8;
 - one Halley step on f(b) = nu(b) - nu(b1) - theta, written with atan x - atan y =
@@ -42,6 +43,7 @@ from hipex_ros.gasdynamics.prandtl_meyer import inverse_prandtl_meyer, nu_max
 from hipex_ros.methods.kernels import njit
 from hipex_ros.methods.kernels.distinct import njit_distinct
 from hipex_ros.methods.kernels.vector_math import asin_pos, atan2_pos, exp_neg, log_pos
+from hipex_ros.methods.kernels.vector_math import quarter_root
 
 #: Intervals of the start table in v = (nu / nu_max)^(1/4).
 N_TABLE = 1024
@@ -184,7 +186,7 @@ def shadow_cp(dark_s, n_dark, k, table, gamma, out, theta_work, b_work, live):
     for j in range(n_live):  # the start b0 (module docstring)
         z = min((nu1 + theta_work[j]) * inv_top, 1.0 - 1.0e-12)
         n_low += z < LOW
-        pos = math.sqrt(math.sqrt(z)) * N_TABLE
+        pos = quarter_root(z) * N_TABLE
         i = min(int(pos), N_TABLE - 1)
         low = table[i]
         b_work[j] = (low + (pos - i) * (table[i + 1] - low)) / (1.0 - z)

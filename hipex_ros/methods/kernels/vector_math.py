@@ -46,6 +46,8 @@ _ROUND = 1.5 * 2.0 ** 52  # adding it rounds to an integer held in the low manti
 _MANTISSA = (1 << 52) - 1
 _ONE_BITS = 1023 << 52
 _SQRT2 = math.sqrt(2.0)
+#: 2^52 * 1.25 * (1023 - 0.0475): minus a quarter of a float's bits, about x^(-1/4).
+_ROOT4_MAGIC = 5758710622272146432
 
 
 @njit(inline="always", error_model="numpy")
@@ -117,3 +119,22 @@ def exp_neg(y):
     n_int = np.float64(shifted).view(np.int64) - np.float64(_ROUND).view(np.int64)
     scale = np.int64((n_int + 1023) << 52).view(np.float64)
     return p * scale if n > -1022.0 else 0.0
+
+
+@njit(inline="always", error_model="numpy")
+def quarter_root(x):
+    """
+    x^(1/4) of x in [0, 1], within 3e-9 relative (x below 1e-300 taken as 1e-300): no root.
+
+    r = x^(-1/4) from the float's bits (the exponent and mantissa divided by -4 about
+    _ROOT4_MAGIC: within 3.2e-2), three Newton steps r (5 - x r^4) / 4 on r^-4 = x (error
+    e -> about -5/2 e^2: below 1e-9; test/test_prandtl_meyer_start.py), then x r^3.  For
+    starts (kernels/prandtl_meyer.py), where two square roots cost more.
+    """
+    y = max(x, 1.0e-300)
+    r = np.int64(_ROOT4_MAGIC - (np.float64(y).view(np.int64) >> 2)).view(np.float64)
+    q = 0.25 * y
+    for _ in range(3):  # unrolled (constant trip count)
+        r2 = r * r
+        r = r * (1.25 - q * (r2 * r2))
+    return y * (r * (r * r))
