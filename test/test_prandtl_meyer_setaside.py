@@ -23,7 +23,7 @@ MODEL = "newtonian/prandtl-meyer/newtonian"
 
 @pytest.fixture(autouse=True)
 def _kernel_allowed(monkeypatch):
-    """The tests choose the path themselves, whatever HIPEX_NUMBA the run was started with."""
+    """Let the tests choose the path, whatever HIPEX_NUMBA the run was started with."""
     monkeypatch.delenv("HIPEX_NUMBA", raising=False)
 
 

@@ -25,7 +25,7 @@ def _roots(x):
 
 
 def _newton(error):
-    """The relative error of r after one step r (5 - x r^4) / 4 from relative error."""
+    """Return the relative error of r after one step r (5 - x r^4) / 4 from error."""
     r = 1.0 + error
     return r * (5.0 - r ** 4) / 4.0 - 1.0
 
