@@ -50,7 +50,7 @@ def test_faces_about_the_set_aside_threshold_get_the_numpy_flags(gamma):
 
 
 @pytest.mark.parametrize("gamma", (1.1, 1.4, 1.67))
-def test_shadow_cp_counts_equal_the_sin_theta_free_test(gamma):
+def test_shadow_cp_counts_equal_the_arcsine_test(gamma):
     """Random leeward faces: shadow_cp's floored and edge counts are nu1 + asin|s| >= nu_max's."""
     rng = np.random.default_rng(int(gamma * 100))
     table = pm.start_table(gamma)
