@@ -10,7 +10,9 @@ inputs are counted per reason and reported on /diagnostics. The `~/run_trajector
 only to new files inside `output_directory`, while live topics go on being answered.
 """
 
-try:  # Ctrl-C while the console script imports all this: a clean stop, no traceback
+from hipex_ros.ros.startup import quiet_interrupt
+
+with quiet_interrupt():  # Ctrl-C while the console script imports all this: exit 0
     from collections import Counter
     import sys
     import time
@@ -45,13 +47,6 @@ try:  # Ctrl-C while the console script imports all this: a clean stop, no trace
         declare_parameters, make_set_parameters_callback, NodeConfig)
     from hipex_ros.ros.startup import main  # noqa: F401 (the console script's entry point)
     from hipex_ros.wire import compat
-except KeyboardInterrupt:
-    raise SystemExit(0) from None
-except ImportError as _exc:  # Ctrl-C while an extension (rclpy's) initializes: startup.py
-    from hipex_ros.ros.startup import interrupted
-    if interrupted(_exc):
-        raise SystemExit(0) from None
-    raise
 
 #: Rejection reasons always listed in diagnostics: the core's, then the node's own.
 KNOWN_REASONS = tuple(REASONS) + (

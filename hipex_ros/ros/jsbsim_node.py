@@ -22,7 +22,9 @@ Stamps are the node's simulated clock: CLOCK_START_NS, then dt per step, on thro
 (`~/reset` restarts the flight, not the clock), so that a stamp names one state only.
 """
 
-try:  # Ctrl-C while the console script imports all this: a clean stop, no traceback
+from hipex_ros.ros.startup import quiet_interrupt
+
+with quiet_interrupt():  # Ctrl-C while the console script imports all this: exit 0
     from collections import Counter
     import sys
     import time
@@ -47,13 +49,6 @@ try:  # Ctrl-C while the console script imports all this: a clean stop, no trace
     from hipex_ros.ros.diagnostics import publish_diagnostics_of
     from hipex_ros.ros.startup import main as _startup_main
     from hipex_ros.sim.coupling import LoadExtrapolation
-except KeyboardInterrupt:
-    raise SystemExit(0) from None
-except ImportError as _exc:  # Ctrl-C while an extension (rclpy's) initializes: startup.py
-    from hipex_ros.ros.startup import interrupted
-    if interrupted(_exc):
-        raise SystemExit(0) from None
-    raise
 
 STATUS = "jsbsim_node: simulation"
 #: The first stamp, 1 s: ROS takes time 0 for "no time yet" (/clock, use_sim_time).

@@ -11,6 +11,7 @@ package share (`share/hipex_ros/FILE` of the install, or the source tree), so
 node runs with its declared defaults, which are those of config/aero_node.yaml.
 """
 
+import contextlib
 import os
 from pathlib import Path
 import sys
@@ -39,6 +40,22 @@ def interrupted(exc: BaseException) -> bool:
         seen.add(id(exc))
         exc = exc.__cause__ or exc.__context__
     return False
+
+
+@contextlib.contextmanager
+def quiet_interrupt():
+    """
+    Ctrl-C inside the block (a node module's imports) ends the process with status 0.
+
+    A KeyboardInterrupt, or an ImportError that one caused (`interrupted`), becomes
+    SystemExit(0) without a traceback; any other error passes.
+    """
+    try:
+        yield
+    except (KeyboardInterrupt, ImportError) as exc:
+        if not interrupted(exc):
+            raise
+        raise SystemExit(0) from None
 
 
 def _one_line(exc):

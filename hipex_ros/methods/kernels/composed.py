@@ -115,13 +115,7 @@ def block_kernel(sin_theta, consts, areas, impact, kind, table, pm_table, cp, co
         srow, cp_row = sin_theta[c], cp[c]
         n_lit = n_dark = 0
         if kind == ZERO:
-            for f in range(n_face):  # gather (store always, advance if lit)
-                s = srow[f]
-                lit_s[n_lit] = s
-                lit_face[n_lit] = f
-                lit_area[n_lit] = areas[f]
-                n_lit += s > 0.0
-                cp_row[f] = 0.0
+            n_lit = wedge.gather_lit(srow, areas, lit_s, lit_face, lit_area, cp_row)
         else:
             for f in range(n_face):  # gather (store always, advance if lit / leeward)
                 s = srow[f]

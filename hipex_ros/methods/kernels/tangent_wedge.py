@@ -205,6 +205,25 @@ def _masked_sum(values, mask):
     return total
 
 
+@njit(inline="always", error_model="numpy")
+def gather_lit(srow, areas, lit_s, lit_face, lit_area, cp_row):
+    """
+    Gather the lit faces (sin theta > 0) of one condition; zero its Cp row; their count.
+
+    Stores always and advances on a lit face (no branch): lit_s, lit_face, lit_area (n,)
+    take sin theta, the face index and the area of the lit faces, in face order.
+    """
+    n_lit = 0
+    for f in range(srow.shape[0]):
+        s = srow[f]
+        lit_s[n_lit] = s
+        lit_face[n_lit] = f
+        lit_area[n_lit] = areas[f]
+        n_lit += s > 0.0
+        cp_row[f] = 0.0
+    return n_lit
+
+
 @njit(error_model="numpy", fastmath={"contract"})  # a * b + c: one FMA
 def cp_block(sin_theta, consts, areas, cp, count, area, edges):
     """
@@ -223,14 +242,7 @@ def cp_block(sin_theta, consts, areas, cp, count, area, edges):
     lit_detached = np.empty(n_face)
     for c in range(n_cond):
         srow, cp_row = sin_theta[c], cp[c]
-        n_lit = 0
-        for f in range(n_face):  # gather the lit faces (store always, advance if lit)
-            s = srow[f]
-            lit_s[n_lit] = s
-            lit_face[n_lit] = f
-            lit_area[n_lit] = areas[f]
-            n_lit += s > 0.0
-            cp_row[f] = 0.0
+        n_lit = gather_lit(srow, areas, lit_s, lit_face, lit_area, cp_row)
         # beyond detachment Cp,max sin^2 theta (the rule of wedge_cp with Cp* = s2 = 0)
         hits, edge = wedge_cp(consts[c], 0.0, 0.0, 1.0, lit_s, n_lit, lit_cp, lit_detached)
         for j in range(n_lit):  # scatter
