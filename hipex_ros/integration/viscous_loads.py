@@ -13,6 +13,7 @@ import dataclasses
 import numpy as np
 
 from hipex_ros.frames import wind_to_body
+from hipex_ros.viscous import viscous_sums
 
 #: Result keys appended after POINT_KEYS when the viscous model is on, in this order.
 VISCOUS_KEYS = ("CD_viscous", "CL_viscous", "CX_viscous", "CY_viscous", "CZ_viscous",
@@ -59,8 +60,7 @@ def add_viscous(result, mesh, conditions, reference, settings, gamma=1.4, gas="p
         VISCOUS_KEYS columns (C,) follow POINT_KEYS.
 
     """
-    from hipex_ros.integration.forces import _thread_pool, AeroResult
-    from hipex_ros.viscous import viscous_sums
+    from hipex_ros.integration.forces import _thread_pool, AeroResult  # (imports this module)
     if gas != "perfect" and settings.gas != gas:
         settings = dataclasses.replace(settings, gas=gas)
     if t_bw is None:

@@ -101,7 +101,9 @@ def block_function(kernels, mesh, conditions, direction, settings, gamma, condit
     """
     from hipex_ros.viscous import stagnation_kernel
     lead, length, stag_face, radius = condition_geometry
-    mach, _ = check_mach_gamma(conditions.mach, gamma)
+    mach = np.asarray(conditions.mach, dtype=float).reshape(-1)
+    if not (mach >= 1.0).all():  # raises FlightConditionError naming the value, as numpy's path
+        check_mach_gamma(mach, gamma)
     n_cond = mach.shape[0]
     table = np.empty((n_cond, kernels.N_CONDITION))
     q_s = np.empty(n_cond)
@@ -126,11 +128,13 @@ def block_function(kernels, mesh, conditions, direction, settings, gamma, condit
         if part is None:  # the block's columns, contiguous (a race only copies twice)
             part = block_faces[faces.start, faces.stop] = np.ascontiguousarray(
                 block_faces["all"][:, faces])
-        sin_t = np.clip(direction[rows] @ mesh.normals[faces].T, -1.0, 1.0)  # as face_values
+        sin_t = direction[rows] @ mesh.normals[faces].T   # clipped to [-1, 1], as face_values
+        np.minimum(sin_t, 1.0, out=sin_t)
+        np.maximum(sin_t, -1.0, out=sin_t)
         out = np.empty((sin_t.shape[0], kernels.N_OUT))
         cond = table[rows]
-        kernels.face_block(cond, sin_t, part, scalars, _NO_FACES, _NO_FACES, _NO_DECISIONS, out)
-        if out[:, -1].any():  # faces within 1e-9 of sin(theta_max): numpy's arcsin decides
+        if kernels.face_block(cond, sin_t, part, scalars, _NO_FACES, _NO_FACES, _NO_DECISIONS,
+                              out):  # faces within 1e-9 of sin(theta_max): numpy's arcsin decides
             band_rows, band_cols = np.nonzero((sin_t >= cond[:, kernels.S_LO, None])
                                               & (sin_t <= cond[:, kernels.S_HI, None]))
             attached = (np.arcsin(sin_t[band_rows, band_cols])

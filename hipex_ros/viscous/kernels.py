@@ -228,7 +228,7 @@ def face_block(table, sin_theta, faces, sc, band_rows, band_cols, band_attached,
     caller supplies (compiled.block_function) when out's last column counts such faces.
     out (c, N_OUT): the parts of loads.weight_sums, force (3) and moment (3), the largest
     heat flux and wall temperature (NaN propagates, as np.max), the count of faces within
-    1e-9 of sin(theta_max).
+    1e-9 of sin(theta_max).  Returns that count over the block.
     """
     g = sc[0]
     n_all = sin_theta.shape[1]
@@ -239,7 +239,7 @@ def face_block(table, sin_theta, faces, sc, band_rows, band_cols, band_attached,
     nose_list = np.empty(size, dtype=np.int64)
     sums = np.empty(10)
     totals = np.empty(10)
-    band = 0
+    band = band_faces = 0
     for i in range(table.shape[0]):
         cond = table[i]
         s_lo, s_hi = cond[S_LO], cond[S_HI]
@@ -308,6 +308,8 @@ def face_block(table, sin_theta, faces, sc, band_rows, band_cols, band_attached,
         row[6] = max_q
         row[7] = max_t
         row[8] = edges
+        band_faces += edges
+    return band_faces
 
 
 @njit(inline="always", error_model="numpy")

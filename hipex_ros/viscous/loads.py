@@ -229,7 +229,8 @@ def face_values(mesh, faces, direction, cond, settings, gamma):
 
 def _face_geometry(mesh, moment_ref_m):
     """Cached per mesh: n A, (c - r_ref) A and (c - r_ref) x n A, each (F, 3)."""
-    key = ("viscous", tuple(float(v) for v in moment_ref_m))
+    x, y, z = moment_ref_m
+    key = ("viscous", float(x), float(y), float(z))
     value = mesh._cache.get(key)
     if value is None:
         r = mesh.centroids - np.asarray(moment_ref_m, dtype=float)
