@@ -123,10 +123,10 @@ def condition_geometry(mesh, direction, settings):
     return lead, length, stag_face, radius
 
 
-def prepare(mesh, conditions, direction, settings, gamma, condition_geometry_=None):
+def prepare(mesh, conditions, direction, settings, gamma, per_condition=None):
     """Per-condition quantities of `face_values` (C rows) and the stagnation heating (C,)."""
     lead, length, stag_face, radius = (condition_geometry(mesh, direction, settings)
-                                       if condition_geometry_ is None else condition_geometry_)
+                                       if per_condition is None else per_condition)
     mach, temperature, pressure = (conditions.mach, conditions.temperature_k,
                                    conditions.pressure_pa)
     density, velocity = conditions.density_kgm3, conditions.velocity_mps
@@ -300,7 +300,7 @@ def viscous_sums(mesh, conditions, direction, settings, moment_ref_m, gamma=1.4,
 
     """
     n_cond, n_face = direction.shape[0], mesh.n_faces
-    geometry_ = condition_geometry(mesh, direction, settings)
+    per_condition = condition_geometry(mesh, direction, settings)
     face_geometry = _face_geometry(mesh, moment_ref_m)
     kernels = compiled_path.kernel_module(settings, n_cond * n_face, compiled)
     if kernels is not None:  # smaller blocks: a single condition on a large mesh uses threads
@@ -313,9 +313,9 @@ def viscous_sums(mesh, conditions, direction, settings, moment_ref_m, gamma=1.4,
 
     if kernels is not None:
         block, q_s = compiled_path.block_function(kernels, mesh, conditions, direction,
-                                                  settings, gamma, geometry_, face_geometry)
+                                                  settings, gamma, per_condition, face_geometry)
     else:
-        cond, q_s = prepare(mesh, conditions, direction, settings, gamma, geometry_)
+        cond, q_s = prepare(mesh, conditions, direction, settings, gamma, per_condition)
         block = functools.partial(_numpy_block, mesh, cond, direction, settings, gamma,
                                   face_geometry)
 
