@@ -13,7 +13,7 @@ import yaml
 
 from hipex_ros.errors import HipexError
 from hipex_ros.frames import frd_to_flu
-from hipex_ros.interface.params_file import config_from, type_reason
+from hipex_ros.interface.params_file import config_from, flatten, type_reason
 from hipex_ros.interface.parameters import BY_NAME, defaults, NodeConfig, PARAMETERS, validate
 from hipex_ros.interface.wrench import wrench_flu
 
@@ -71,13 +71,7 @@ def test_invalid_values_have_a_reason(name, value):
 def test_config_file_sets_every_parameter_to_a_valid_value():
     """config/aero_node.yaml lists every parameter of docs/interfaces.md section 3, each valid."""
     path = pathlib.Path(__file__).resolve().parents[1] / "config" / "aero_node.yaml"
-    params = yaml.safe_load(path.read_text())["/**"]["ros__parameters"]
-    flat = {}
-    for key, value in params.items():
-        if isinstance(value, dict):
-            flat.update({f"{key}.{sub}": v for sub, v in value.items()})
-        else:
-            flat[key] = value
+    flat = flatten(yaml.safe_load(path.read_text())["/**"]["ros__parameters"])
     assert set(flat) == set(SPECS_BY_NAME)
     for name, value in flat.items():
         assert validate_parameter(name, value) == "", name

@@ -36,6 +36,7 @@ from rosgraph_msgs.msg import Clock  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
 from hipex_ros.interface import parameters as aero_schema  # noqa: E402
+from hipex_ros.interface.params_file import flatten  # noqa: E402
 from hipex_ros.ros import jsbsim_params, messages  # noqa: E402
 from hipex_ros.ros.aero_node import AeroNode  # noqa: E402
 from hipex_ros.ros.jsbsim_bridge import loads_about_cg  # noqa: E402
@@ -336,14 +337,7 @@ def test_console_script_refuses_bad_parameters_in_one_line(private_domain, argum
 
 def flat_parameters(path, node_name):
     """The ros__parameters of node_name in a parameter file, nested names joined by '.'."""
-    params = yaml.safe_load(path.read_text())[node_name]["ros__parameters"]
-    flat = {}
-    for key, value in params.items():
-        if isinstance(value, dict):
-            flat.update({f"{key}.{sub}": v for sub, v in value.items()})
-        else:
-            flat[key] = value
-    return flat
+    return flatten(yaml.safe_load(path.read_text())[node_name]["ros__parameters"])
 
 
 def test_config_files_are_valid_and_complete():

@@ -44,12 +44,6 @@ def _conductance(fay_riddell, sc, rho, velocity, p_inf, p0, t0, rho_s, radius, w
             * cp_gas)
 
 
-@njit(inline="always", error_model="numpy")
-def _radiative(h, t_d, es):
-    """wall_temperature.radiative_equilibrium of one value."""
-    return face._radiative(h, t_d, es)
-
-
 @njit(error_model="numpy")
 def condition_table(mach, temperature, pressure, density, velocity, lead, length, radius,
                     stag_point, direction, sc, table, q_s):
@@ -81,7 +75,7 @@ def condition_table(mach, temperature, pressure, density, velocity, lead, length
                 if k:
                     h_s = _conductance(fay_riddell, sc, rho, speed, p_inf, p0, t0, rho_s, r_n,
                                        wall)
-                wall = _radiative(h_s, t0, es)
+                wall = face._radiative(h_s, t0, es)   # wall_temperature's balance
             if fay_riddell:
                 h_s = _conductance(fay_riddell, sc, rho, speed, p_inf, p0, t0, rho_s, r_n,
                                    wall)
