@@ -40,6 +40,12 @@ def _assert_agree(numpy_result, kernel_result):
     other = np.stack([kernel_result[k] for k in VISCOUS_KEYS[:8]], axis=1)
     scale = np.abs(friction).max(axis=1, keepdims=True)
     assert np.all(np.abs(other - friction) <= 1e-12 * scale)
+    # the coefficients with friction (the compiled assembly sums them: compiled_assembly)
+    keys = ("CX", "CY", "CZ", "CD", "CYw", "CL", "Cl", "Cm", "Cn")
+    total = np.stack([numpy_result[k] for k in keys], axis=1)
+    other = np.stack([kernel_result[k] for k in keys], axis=1)
+    scale = np.abs(total).max(axis=1, keepdims=True)
+    assert np.all(np.abs(other - total) <= 1e-12 * scale)
 
 
 @pytest.mark.parametrize("seed", [1, 2, 3])

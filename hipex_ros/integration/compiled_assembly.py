@@ -116,6 +116,49 @@ def _assemble(sums, max_cp, max_sin, detached, detached_area, cp_face, sin_face,
     return bad
 
 
+@njit(error_model="numpy")
+def _friction_rows(base, force, moment, alpha, beta, q, constants, out):
+    """
+    Fill out (18, C): the coefficients with friction (9 rows), then the friction's own (9).
+
+    base: the result's 9 coefficient rows (C,) CX CY CZ CD CYw CL Cl Cm Cn; force, moment
+    (C, 3) the friction's, N and N m, body axes; q (C,) Pa; constants as `_assemble`'s.  The
+    algebra of integration/viscous_loads.py add_viscous: body = F / (q S), wind = body^T T_BW
+    (Zipfel eq. 3.17), moment = M / (q S L).
+    """
+    area, length = constants[0], constants[1]
+    for i in range(q.shape[0]):
+        ca, sa = math.cos(alpha[i]), math.sin(alpha[i])
+        cb, sb = math.cos(beta[i]), math.sin(beta[i])
+        scale = q[i] * area
+        cx, cy, cz = force[i, 0] / scale, force[i, 1] / scale, force[i, 2] / scale
+        moment_scale = scale * length
+        parts = (cx, cy, cz,
+                 -(cx * (ca * cb) + cy * sb + cz * (sa * cb)),      # CD = -X_w
+                 cx * (-ca * sb) + cy * cb + cz * (-sa * sb),       # CYw
+                 -(cx * (-sa) + cz * ca),                           # CL = -Z_w
+                 moment[i, 0] / moment_scale, moment[i, 1] / moment_scale,
+                 moment[i, 2] / moment_scale)
+        for k in range(9):
+            out[9 + k, i] = parts[k]
+            out[k, i] = base[k][i] + parts[k]
+
+
+def friction_rows(result, force_n, moment_nm, conditions, reference, keys) -> np.ndarray:
+    """
+    (18, C): `result`'s 9 coefficients `keys` with the friction added, then the friction's.
+
+    keys: CX CY CZ CD CYw CL Cl Cm Cn (that order); force_n, moment_nm (C, 3) the friction's
+    loads, body axes (`_friction_rows`).
+    """
+    constants = np.array((reference.area_m2, reference.length_m))
+    out = np.empty((18, force_n.shape[0]))
+    _friction_rows(tuple(result[key] for key in keys), force_n, moment_nm,
+                   conditions.alpha_rad, conditions.beta_rad, result["dynamic_pressure_pa"],
+                   constants, out)
+    return out
+
+
 def assemble(mesh, conditions, parts, reference, gamma: float, name: str) -> AeroResult:
     """
     The AeroResult of C conditions from their face sums (extremes.FaceSums), compiled.

@@ -328,10 +328,9 @@ def evaluate(mesh: "Mesh", conditions: "FlightConditions", method: str, referenc
     if viscous is None:
         return result
     from hipex_ros.integration.viscous_loads import add_viscous
-    if t_bw is None:
-        t_bw = wind_to_body(conditions.alpha_rad, conditions.beta_rad)
     return add_viscous(result, mesh, conditions, reference, viscous, gamma, gas, compiled, t_bw,
-                       map_func=_thread_pool().map, rarefied=state, cone=cone)
+                       map_func=_thread_pool().map, rarefied=state, cone=cone,
+                       direction=direction, assembly=assembly)
 
 
 def _compiled_assembly(compiled, gas):

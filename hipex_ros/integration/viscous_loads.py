@@ -30,7 +30,8 @@ _WIND_SIGNS = np.array([[-1.0], [1.0], [-1.0]])
 
 
 def add_viscous(result, mesh, conditions, reference, settings, gamma=1.4, gas="perfect",
-                compiled=None, t_bw=None, map_func=map, rarefied=None, cone=False):
+                compiled=None, t_bw=None, map_func=map, rarefied=None, cone=False,
+                direction=None, assembly=None):
     """
     Return `result` (an AeroResult) with the friction loads added and VISCOUS_KEYS appended.
 
@@ -66,6 +67,11 @@ def add_viscous(result, mesh, conditions, reference, settings, gamma=1.4, gas="p
     cone : bool
         The pressure law is a tangent-cone one (methods.tangent_cone.CONE_METHODS): the
         windward faces' edge state is the cone surface's (viscous.edge_state).
+    direction : (C, 3) float or None
+        The airspeed directions in body axes when the caller has them (T_BW's first column).
+    assembly : module or None
+        integration.compiled_assembly where evaluate assembled `result` compiled: the
+        coefficients with friction are then summed by its `friction_rows` (the same algebra).
 
     Returns
     -------
@@ -76,9 +82,10 @@ def add_viscous(result, mesh, conditions, reference, settings, gamma=1.4, gas="p
     """
     if gas != "perfect" and settings.gas != gas:
         settings = dataclasses.replace(settings, gas=gas)
-    if t_bw is None:
-        t_bw = wind_to_body(conditions.alpha_rad, conditions.beta_rad)
-    direction = np.ascontiguousarray(t_bw[:, :, 0])
+    if direction is None:
+        if t_bw is None:
+            t_bw = wind_to_body(conditions.alpha_rad, conditions.beta_rad)
+        direction = np.ascontiguousarray(t_bw[:, :, 0])
     sums = viscous_sums(mesh, conditions, direction, settings, reference.moment_ref_m, gamma,
                         map_func=map_func, compiled=compiled, cone=cone)
     keep = None
@@ -86,16 +93,14 @@ def add_viscous(result, mesh, conditions, reference, settings, gamma=1.4, gas="p
         keep = 1.0 - rarefied.weight
         sums = sums._replace(force_n=sums.force_n * keep[:, None] + 0.0,  # (no -0.0)
                              moment_nm=sums.moment_nm * keep[:, None] + 0.0)
-    scale = conditions.dynamic_pressure_pa * reference.area_m2
-    body = sums.force_n / scale[:, None]
-    moment = sums.moment_nm / (scale * reference.length_m)[:, None]
-    wind = np.matmul(body[:, None, :], t_bw)[:, 0, :]
-    # (9, C): CX CY CZ, CD CYw CL (wind axes, CD = -X_w, CL = -Z_w), Cl Cm Cn
-    parts = np.concatenate([body.T, wind.T * _WIND_SIGNS, moment.T])
     columns = dict(result._columns)  # the AeroResult's dict, in POINT_KEYS order
-    totals = np.stack([columns[key] for key in _PART_KEYS]) + parts
-    columns.update(zip(_PART_KEYS, totals))
-    columns.update(zip(VISCOUS_KEYS[:8], parts[_VISCOUS_ROWS]))
+    if assembly is not None:
+        rows = assembly.friction_rows(result, sums.force_n, sums.moment_nm, conditions,
+                                      reference, _PART_KEYS)
+        columns.update(zip(_PART_KEYS, rows[:9]))
+        columns.update(zip(VISCOUS_KEYS[:8], [rows[9 + row] for row in _VISCOUS_ROWS]))
+    else:
+        _add_friction(columns, sums, conditions, reference, t_bw)
     columns["stagnation_heat_flux_wm2"] = sums.stagnation_heat_flux_wm2
     columns["max_heat_flux_wm2"] = sums.max_heat_flux_wm2
     columns["max_wall_temperature_k"] = sums.max_wall_temperature_k
@@ -104,6 +109,23 @@ def add_viscous(result, mesh, conditions, reference, settings, gamma=1.4, gas="p
         _bridge_heating(columns, keep, rarefied, settings)
     return AeroResult(columns, force_n=result.force_n + sums.force_n,
                       moment_nm=result.moment_nm + sums.moment_nm)
+
+
+def _add_friction(columns, sums, conditions, reference, t_bw):
+    """The friction coefficients added to `columns` and VISCOUS_KEYS[:8] set (numpy), in place."""
+    if t_bw is None:
+        t_bw = wind_to_body(conditions.alpha_rad, conditions.beta_rad)
+    scale = conditions.dynamic_pressure_pa * reference.area_m2
+    # (9, C): CX CY CZ, CD CYw CL (wind axes, CD = -X_w, CL = -Z_w), Cl Cm Cn, one row each
+    parts = np.empty((9, scale.shape[0]))
+    body = sums.force_n / scale[:, None]
+    parts[:3] = body.T
+    parts[3:6] = np.matmul(body[:, None, :], t_bw)[:, 0, :].T
+    parts[3:6] *= _WIND_SIGNS
+    parts[6:] = (sums.moment_nm / (scale * reference.length_m)[:, None]).T
+    for key, row in zip(_PART_KEYS, parts):
+        columns[key] = columns[key] + row
+    columns.update(zip(VISCOUS_KEYS[:8], [parts[row] for row in _VISCOUS_ROWS]))
 
 
 def _bridge_heating(columns, keep, rarefied, settings):

@@ -9,16 +9,19 @@ than "perfect" (equilibrium air solves its shocks iteratively, hipex_ros.viscous
 The two paths agree to rounding (test/test_viscous_kernel.py).
 """
 
+import dataclasses
 import functools
 import threading
 from typing import Optional
 
 import numpy as np
 
+from hipex_ros.freestream.conditions import FlightConditions
 from hipex_ros.atmosphere.sutherland import SUTHERLAND_BETA, SUTHERLAND_S_K
 from hipex_ros.gasdynamics.normal_shock import check_mach_gamma
 from hipex_ros.gasdynamics.oblique_shock import theta_max
 from hipex_ros.methods.kernels import numba_enabled
+from hipex_ros.viscous import geometry
 from hipex_ros.viscous.reference_temperature import R_AIR
 from hipex_ros.viscous.wall_temperature import STAGNATION_PASSES, STEFAN_BOLTZMANN
 
@@ -42,6 +45,9 @@ def block_elements(elements: int, largest: int) -> int:
 _NO_FACES = np.zeros(0, dtype=np.int64)
 _NO_DECISIONS = np.zeros(0, dtype=np.bool_)
 
+#: The fields of FlightConditions.table, in its row order.
+_TABLE_FIELDS = dataclasses.fields(FlightConditions)[:10]
+
 _LOCK = threading.Lock()
 _MODULE = []
 
@@ -53,7 +59,7 @@ def _load():
             from hipex_ros.viscous import kernels, stagnation_kernel
             kernels.warm()
             stagnation_kernel.warm()
-            _MODULE.append(kernels)
+            _MODULE.extend((kernels, stagnation_kernel))
     return _MODULE[0]
 
 
@@ -89,30 +95,43 @@ def _scalars(settings, gamma):
     return condition, face
 
 
-def block_function(kernels, mesh, conditions, direction, settings, gamma, condition_geometry,
-                   face_geometry):
+def _freestream_table(conditions) -> np.ndarray:
+    """The FlightConditions fields as rows (10, C) float: the compiled freestream's own table."""
+    table = conditions.table
+    if table is None:
+        table = np.array([getattr(conditions, f.name) for f in _TABLE_FIELDS], dtype=float)
+    return table
+
+
+def block_function(kernels, mesh, conditions, direction, settings, gamma, face_geometry):
     """
-    Return the compiled counterpart of viscous_sums's numpy block, and q_s (C,).
+    Return the compiled counterpart of viscous_sums's numpy block, q_s (C,) and R_n (C,).
 
     block(bounds) -> (rows, force, moment, max flux, max wall temperature) of that block of
     conditions x faces (loads._numpy_block), the same values to rounding; the per-condition
-    table comes from viscous.stagnation_kernel.condition_table.
+    table comes from viscous.stagnation_kernel.condition_table, with the vehicle's geometry
+    of loads.condition_geometry; R_n is its nose_radius_m.
     """
-    from hipex_ros.viscous import stagnation_kernel
-    geo = condition_geometry
-    mach = np.asarray(conditions.mach, dtype=float).reshape(-1)
-    if not (mach >= 1.0).all():  # raises FlightConditionError naming the value, as numpy's path
-        check_mach_gamma(mach, gamma)
-    n_cond = mach.shape[0]
+    stagnation_kernel = _MODULE[1]
+    vehicle = settings.vehicle if settings.vehicle is not None else mesh
+    hull_t = vehicle.cached("hull_t", lambda: np.ascontiguousarray(geometry.hull_of(vehicle).T))
+    normals_t = vehicle.cached("viscous_normals_t",
+                               lambda: np.ascontiguousarray(vehicle.normals.T))
+    given = np.nan if settings.nose_radius_m is None else float(settings.nose_radius_m)
+    n_cond = direction.shape[0]
     table = np.empty((n_cond, kernels.N_CONDITION))
-    q_s = np.empty(n_cond)
-    vector = (lambda a: np.ascontiguousarray(a, dtype=float).reshape(n_cond))
+    q_s, reported = np.empty(n_cond), np.empty(n_cond)
+    stag = np.empty(n_cond, dtype=np.int64)
     condition_scalars, scalars = _scalars(settings, gamma)
-    stagnation_kernel.condition_table(
-        vector(mach), vector(conditions.temperature_k), vector(conditions.pressure_pa),
-        vector(conditions.density_kgm3), vector(conditions.velocity_mps), geo.lead, geo.length,
-        vector(geo.radius), np.ascontiguousarray(geo.cap_centre, dtype=float),
-        vector(geo.cap_radius), direction, condition_scalars, table, q_s)
+    arguments = (_freestream_table(conditions), direction, hull_t, normals_t,
+                 geometry.nose_cache(vehicle), given, geometry.largest_extent(vehicle),
+                 condition_scalars, table, q_s, reported, stag)
+    answer = stagnation_kernel.condition_table(*arguments)
+    if answer & stagnation_kernel.UNKNOWN_NOSE:   # fit the new stagnation faces' spheres
+        geometry.nose_sphere(vehicle, stag)
+        answer = stagnation_kernel.condition_table(*arguments)
+    if answer & stagnation_kernel.SLOW:  # raises FlightConditionError naming the value
+        check_mach_gamma(np.asarray(conditions.mach, dtype=float), gamma)
     key = ("viscous_faces", id(face_geometry))
     block_faces = mesh._cache.get(key)
     if block_faces is None:  # per block of faces: (26, f), one contiguous row per quantity
@@ -128,9 +147,7 @@ def block_function(kernels, mesh, conditions, direction, settings, gamma, condit
         if part is None:  # the block's columns, contiguous (a race only copies twice)
             part = block_faces[faces.start, faces.stop] = np.ascontiguousarray(
                 block_faces["all"][:, faces])
-        sin_t = direction[rows] @ mesh.normals[faces].T   # clipped to [-1, 1], as face_values
-        np.minimum(sin_t, 1.0, out=sin_t)
-        np.maximum(sin_t, -1.0, out=sin_t)
+        sin_t = direction[rows] @ mesh.normals[faces].T   # (the kernel clips it, as face_values)
         out = np.empty((sin_t.shape[0], kernels.N_OUT))
         cond = table[rows]
         if kernels.face_block(cond, sin_t, part, scalars, _NO_FACES, _NO_FACES, _NO_DECISIONS,
@@ -138,8 +155,8 @@ def block_function(kernels, mesh, conditions, direction, settings, gamma, condit
             band_rows, band_cols = np.nonzero((sin_t >= cond[:, kernels.S_LO, None])
                                               & (sin_t <= cond[:, kernels.S_HI, None]))
             attached = (np.arcsin(sin_t[band_rows, band_cols])
-                        <= theta_max(mach[rows][band_rows], gamma)[0])  # as edge_state
+                        <= theta_max(conditions.mach[rows][band_rows], gamma)[0])  # edge_state
             kernels.face_block(cond, sin_t, part, scalars, band_rows, band_cols, attached, out)
         return rows, out[:, 0:3], out[:, 3:6], out[:, 6], out[:, 7]
 
-    return block, q_s
+    return block, q_s, reported

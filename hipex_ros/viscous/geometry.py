@@ -82,6 +82,16 @@ def hull_vertices(vertices: np.ndarray) -> np.ndarray:
         return vertices
 
 
+def hull_of(vehicle) -> np.ndarray:
+    """The vertices of the vehicle's convex hull (H, 3) (`hull_vertices`), cached per mesh."""
+    return vehicle.cached("hull_vertices", lambda: hull_vertices(vehicle.vertices))
+
+
+def largest_extent(vehicle) -> float:
+    """The vehicle's largest extent along the body axes, m: the radius without a nose."""
+    return vehicle.cached("largest_extent", lambda: float(np.ptp(vehicle.vertices, axis=0).max()))
+
+
 def leading_offsets(vertices: np.ndarray, direction: np.ndarray):
     """
     Upstream-most vertex projection and body length along each flow direction.
@@ -165,19 +175,32 @@ def nose_sphere(mesh, stagnation_face: np.ndarray):
         c_s - R_n n_s, the centre of the nose sphere, m (NaN without a blunt nose).
 
     """
-    cache = mesh._cache.get("nose_sphere")  # per face, NaN until asked (the live case: once)
-    if cache is None:
-        cache = mesh._cache["nose_sphere"] = (np.full(mesh.n_faces, np.nan),
-                                              np.zeros(mesh.n_faces, dtype=bool))
-    radii, known = cache
+    radii, known, centres = nose_cache(mesh)
     stagnation_face = np.asarray(stagnation_face, dtype=np.int64)
     if not known[stagnation_face].all():
         missing = np.unique(stagnation_face[~known[stagnation_face]])
         radii[missing] = _nose_radius(mesh, missing)
+        centres[missing] = (mesh.centroids[missing]
+                            - radii[missing, None] * mesh.normals[missing])
         known[missing] = True
     radius = radii[stagnation_face]
-    centre = mesh.centroids[stagnation_face] - radius[:, None] * mesh.normals[stagnation_face]
+    centre = centres[stagnation_face]
     return radius, centre
+
+
+def nose_cache(mesh):
+    """
+    The mesh's per-face nose spheres (`nose_sphere`): radii (F,), known (F,) bool, centres (F, 3).
+
+    NaN until a face is asked for as a stagnation face (the live case: once), then R_n (NaN:
+    no blunt nose) and the sphere's centre.
+    """
+    cache = mesh._cache.get("nose_sphere")
+    if cache is None:
+        cache = mesh._cache["nose_sphere"] = (np.full(mesh.n_faces, np.nan),
+                                              np.zeros(mesh.n_faces, dtype=bool),
+                                              np.full((mesh.n_faces, 3), np.nan))
+    return cache
 
 
 def nose_radius(mesh, stagnation_face: np.ndarray) -> np.ndarray:

@@ -237,8 +237,8 @@ def face_block(table, sin_theta, faces, sc, band_rows, band_cols, band_attached,
     """
     Friction force and moment and heating maxima of conditions x faces (module docstring).
 
-    table (c, N_CONDITION); sin_theta (c, f) clipped to [-1, 1] (the numpy path's matrix
-    product, so that both carry the same rounding into Lees' ratio); faces (26, f), the
+    table (c, N_CONDITION); sin_theta (c, f) the numpy path's matrix product (so that both
+    carry the same rounding into Lees' ratio), clipped here to [-1, 1] in place; faces (26, f), the
     block's faces by row: centroid x, y, z, |c|^2, A, n A (3), (c - r_ref) A (3),
     (c - r_ref) x n A (3), the corners (9: x, y, z of each in turn), the normal (3) (each
     row contiguous: the loops index them by position only, so that the compiler vectorizes
@@ -246,10 +246,10 @@ def face_block(table, sin_theta, faces, sc, band_rows, band_cols, band_attached,
     sc (N_SCALARS,).  A face within 1e-9 of sin(theta_max) is taken as attached, unless
     listed in band_rows, band_cols (k,) int (row-major order) with band_attached (k,) bool:
     the numpy path's decision, which the caller supplies (compiled.block_function) when
-    out's last column counts such faces.  out (c, N_OUT): the parts of loads.weight_sums,
-    force (3) and moment (3), the largest heat flux and wall temperature (NaN propagates, as
-    np.max), the count of faces within
-    1e-9 of sin(theta_max).  Returns that count over the block.
+    out's last column counts such faces.  out (c, N_OUT): the friction force (3) and moment
+    (3) (loads.weight_sums' parts negated: the shear acts along -t), the largest heat flux
+    and wall temperature (NaN propagates, as np.max), the count of faces within 1e-9 of
+    sin(theta_max).  Returns that count over the block.
     """
     g = sc[0]
     n_all = sin_theta.shape[1]
@@ -285,16 +285,17 @@ def face_block(table, sin_theta, faces, sc, band_rows, band_cols, band_attached,
             cx, cy, cz = faces[0, f0:f1], faces[1, f0:f1], faces[2, f0:f1]
             nx, ny, nz = faces[23, f0:f1], faces[24, f0:f1], faces[25, f0:f1]
             pe, te, me = pe_[:n], te_[:n], me_[:n]
-            top = -1.0
-            for q in range(n):  # the nose cap, geometry.cap_faces (vectorized)
-                s = srow[q]
-                top = max(top, s)
+            beyond = 0
+            for q in range(n):  # the nose cap, geometry.cap_faces (vectorized); s clipped
+                s = min(max(srow[q], -1.0), 1.0)
+                srow[q] = s
+                beyond += s > s_hi
                 edges += (s >= s_lo) & (s <= s_hi)
                 gx = (cx[q] - cap_x) - cap_r * nx[q]
                 gy = (cy[q] - cap_y) - cap_r * ny[q]
                 gz = (cz[q] - cap_z) - cap_r * nz[q]
                 nose_[q] = 1.0 if (s > 0.0) & (gx * gx + gy * gy + gz * gz <= cap_tol2) else 0.0
-            if top <= s_hi:  # no face beyond detachment: the weak shock alone (vectorized)
+            if beyond == 0:  # no face beyond detachment: the weak shock alone (vectorized)
                 for q in range(n):
                     pe[q], te[q], me[q] = _attached(srow[q], k)
             else:
@@ -329,12 +330,13 @@ def face_block(table, sin_theta, faces, sc, band_rows, band_cols, band_attached,
             max_t = _nan_max(max_t, np.max(wall_[:n]))
         dx, dy, dz = cond[DX], cond[DY], cond[DZ]
         row = out[i]
-        # force d sum(w A) - sum(w s n A); moment (sum w r A) x d - sum(w s r x n A)
-        row[0], row[1], row[2] = (dx * totals[0] - totals[1], dy * totals[0] - totals[2],
-                                  dz * totals[0] - totals[3])
-        row[3] = totals[5] * dz - totals[6] * dy - totals[7]
-        row[4] = totals[6] * dx - totals[4] * dz - totals[8]
-        row[5] = totals[4] * dy - totals[5] * dx - totals[9]
+        # the friction, along -t: force sum(w s n A) - d sum(w A); moment sum(w s r x n A)
+        # - (sum w r A) x d (loads.weight_sums' parts, negated)
+        row[0], row[1], row[2] = (totals[1] - dx * totals[0], totals[2] - dy * totals[0],
+                                  totals[3] - dz * totals[0])
+        row[3] = totals[7] - (totals[5] * dz - totals[6] * dy)
+        row[4] = totals[8] - (totals[6] * dx - totals[4] * dz)
+        row[5] = totals[9] - (totals[4] * dy - totals[5] * dx)
         row[6] = max_q
         row[7] = max_t
         row[8] = edges

@@ -124,13 +124,11 @@ def condition_geometry(mesh, direction, settings) -> ConditionGeometry:
     offsets of the convex hull); the stagnation face, most normal to the flow (the first of
     ties), and its nose sphere (geometry.nose_sphere); the heating radius is the given one,
     else the sphere's, else (no blunt nose, none given: it then only starts the wall
-    iteration) the vehicle's largest extent.  Shared by the numpy and the compiled path.
+    iteration) the vehicle's largest extent.  The numpy path's; the compiled one forms the
+    same in viscous.stagnation_kernel.condition_table.
     """
     vehicle = settings.vehicle if settings.vehicle is not None else mesh
-    hull = vehicle._cache.get("hull_vertices")
-    if hull is None:
-        hull = vehicle._cache["hull_vertices"] = geometry.hull_vertices(vehicle.vertices)
-    lead, length = geometry.leading_offsets(hull, direction)
+    lead, length = geometry.leading_offsets(geometry.hull_of(vehicle), direction)
     if direction.shape[0] * vehicle.n_faces <= geometry.BLOCK:  # one block (the live case)
         stag_face = (direction @ vehicle.normals.T).argmax(axis=1)
     else:
@@ -143,11 +141,7 @@ def condition_geometry(mesh, direction, settings) -> ConditionGeometry:
         radius = reported
     else:
         reported = fitted
-        extent = vehicle._cache.get("largest_extent")
-        if extent is None:
-            extent = vehicle._cache["largest_extent"] = float(np.ptp(vehicle.vertices,
-                                                                     axis=0).max())
-        radius = np.where(np.isnan(fitted), extent, fitted)
+        radius = np.where(np.isnan(fitted), geometry.largest_extent(vehicle), fitted)
     return ConditionGeometry(lead, length, radius, reported, centre, fitted)
 
 
@@ -290,7 +284,7 @@ def weight_sums(mesh, faces, d, w, ws, face_geometry):
     Friction force and moment parts of a block from the weights w = tau / cos theta (c, f).
 
     d sum(w A) - sum(w sin theta n A) and (sum w A r) x d - sum(w sin theta r x n A), the
-    module docstring's matrix products (the caller subtracts them: the shear acts along -t).
+    module docstring's matrix products (the block negates them: the shear acts along -t).
     """
     n_area, r_area, r_cross_n = face_geometry
     return (d * (w @ mesh.areas[faces])[:, None] - ws @ n_area[faces],
@@ -298,7 +292,7 @@ def weight_sums(mesh, faces, d, w, ws, face_geometry):
 
 
 def _numpy_block(mesh, cond, direction, settings, gamma, face_geometry, cone, bounds):
-    """One block of conditions x faces, numpy: rows, force, moment, max flux, max wall."""
+    """One block of conditions x faces, numpy: rows, friction force, moment, max flux, max wall."""
     rows, faces = bounds
     part = _Condition(*(f[rows] if not isinstance(f, EdgeState)
                         else EdgeState(*(g[rows] for g in f)) for f in cond))
@@ -306,8 +300,8 @@ def _numpy_block(mesh, cond, direction, settings, gamma, face_geometry, cone, bo
     shear, flux, wall, _, sin_t, cos_t = face_values(mesh, faces, d, part, settings, gamma,
                                                      cone)
     w = np.where(cos_t > 1e-9, shear / np.maximum(cos_t, 1e-9), 0.0)  # tau / cos theta
-    return (rows, *weight_sums(mesh, faces, d, w, w * sin_t, face_geometry), flux.max(axis=1),
-            wall.max(axis=1))
+    force, moment = weight_sums(mesh, faces, d, w, w * sin_t, face_geometry)
+    return rows, -force, -moment, flux.max(axis=1), wall.max(axis=1)  # (shear along -t)
 
 
 def viscous_sums(mesh, conditions, direction, settings, moment_ref_m, gamma=1.4,
@@ -349,7 +343,6 @@ def viscous_sums(mesh, conditions, direction, settings, moment_ref_m, gamma=1.4,
 
     """
     n_cond, n_face = direction.shape[0], mesh.n_faces
-    per_condition = condition_geometry(mesh, direction, settings)
     face_geometry = _face_geometry(mesh, moment_ref_m)
     kernels = (None if cone and settings.gas == "perfect"
                else compiled_path.kernel_module(settings, n_cond * n_face, compiled))
@@ -361,32 +354,34 @@ def viscous_sums(mesh, conditions, direction, settings, moment_ref_m, gamma=1.4,
     blocks = [(slice(c0, min(n_cond, c0 + cond_step)), slice(f0, min(n_face, f0 + face_step)))
               for c0 in range(0, n_cond, cond_step) for f0 in range(0, n_face, face_step)]
 
-    if kernels is not None:
-        block, q_s = compiled_path.block_function(kernels, mesh, conditions, direction,
-                                                  settings, gamma, per_condition, face_geometry)
+    if kernels is not None:  # (the vehicle's geometry compiled too)
+        block, q_s, nose_radius = compiled_path.block_function(
+            kernels, mesh, conditions, direction, settings, gamma, face_geometry)
     else:
+        per_condition = condition_geometry(mesh, direction, settings)
+        nose_radius = per_condition.nose_radius_m
         cond, q_s = prepare(mesh, conditions, direction, settings, gamma, per_condition)
         block = functools.partial(_numpy_block, mesh, cond, direction, settings, gamma,
                                   face_geometry, cone and settings.gas == "perfect")
 
     if len(blocks) == 1:  # one block (the live case): its results are the sums
         _, part_force, part_moment, part_q, part_t = block(blocks[0])
-        return ViscousSums(-part_force, -part_moment, _stagnation_flux(q_s, part_q, per_condition),
-                           part_q, part_t, per_condition.nose_radius_m)
+        return ViscousSums(part_force, part_moment, _stagnation_flux(q_s, part_q, nose_radius),
+                           part_q, part_t, nose_radius)
     force = np.zeros((n_cond, 3))
     moment = np.zeros((n_cond, 3))
     max_q = np.full(n_cond, -np.inf)
     max_t = np.full(n_cond, -np.inf)
     for rows, part_force, part_moment, part_q, part_t in map_func(block, blocks):
-        force[rows] -= part_force      # the shear acts downstream, along -t
-        moment[rows] -= part_moment
+        force[rows] += part_force
+        moment[rows] += part_moment
         np.maximum(max_q[rows], part_q, out=max_q[rows])
         np.maximum(max_t[rows], part_t, out=max_t[rows])
-    return ViscousSums(force, moment, _stagnation_flux(q_s, max_q, per_condition), max_q, max_t,
-                       per_condition.nose_radius_m)
+    return ViscousSums(force, moment, _stagnation_flux(q_s, max_q, nose_radius), max_q, max_t,
+                       nose_radius)
 
 
-def _stagnation_flux(q_s, max_q, geo):
+def _stagnation_flux(q_s, max_q, nose_radius_m):
     """
     The stagnation_heat_flux_wm2 column (C,): q_s of the nose, or its sharpest edge's flux.
 
@@ -394,4 +389,4 @@ def _stagnation_flux(q_s, max_q, geo):
     up to the leading edges, whose face means are the largest fluxes of the body: the column
     is then max_heat_flux_wm2, the face mean at the sharpest leading edge.
     """
-    return np.where(np.isnan(geo.nose_radius_m), max_q, q_s)
+    return np.where(np.isnan(nose_radius_m), max_q, q_s)
