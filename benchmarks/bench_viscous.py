@@ -9,7 +9,7 @@ evaluation, ratio <= 1), for `compiled` None (numpy below the kernels' load size
 point`, `sweep`) and True (the compiled kernels: a configured model, the node and `hipex
 bag`; hipex_ros.viscous.compiled).  Conditions: the 60 kPa corridor of the HipeX paper at
 alpha 0-10 deg.
-Run: python benchmarks/bench_viscous.py [--repeat N]
+Run: python benchmarks/bench_viscous.py [--repeat N] (20 N calls of one condition).
 """
 
 import argparse
@@ -53,11 +53,12 @@ def main():
         reference = Reference(0.5 if name.startswith("bundled") else 12.0, 1.0)
         for n in (1, 10, 100):
             conditions = corridor(n)
+            repeat = args.repeat * (20 if n == 1 else 1)  # (one condition: tens of us a call)
             for compiled in (None, True):
                 inviscid = best(lambda: evaluate(mesh, conditions, "tangent-wedge", reference,
-                                                 compiled=compiled), args.repeat)
+                                                 compiled=compiled), repeat)
                 viscous = best(lambda: evaluate(mesh, conditions, "tangent-wedge", reference,
-                                                viscous=visc, compiled=compiled), args.repeat)
+                                                viscous=visc, compiled=compiled), repeat)
                 cells = "".join(f"{a * 1e3:>9.3f}{b * 1e3:>9.3f}{(b - a) / a:>9.2f}"
                                 for a, b in zip(inviscid, viscous))
                 print(f"{name:<18}{mesh.n_faces:>7}{n:>7}{str(compiled):>9}{cells}")
