@@ -304,17 +304,19 @@ def _wides(a, b, c, unit, law_c, turb, work):
 
 @njit(error_model="numpy")
 def running_length_ratios(srow, pe, te, me, cx, cy, cz, corners, f0, flow, sc, lam, turb,
-                          scratch, tri, work):
+                          scratch, index, tri, work):
     """
     transition.within_face_ratios of one condition's faces into lam, turb (n,) (module doc).
 
     corners (9, F): the corners' x, y, z in turn, the n faces from column f0; flow: (T_inf,
     p_inf, d_x, d_y, d_z, lead, floor, stagnation wall) of the condition; sc the kernels'
     scalars (gamma, R, Sutherland beta, S, r_lam, r_turb, c_h, Re_tr, eps sigma, fixed wall);
-    scratch (16, >= n), tri (8, >= 2n) and work (8, >= 4n) float.  The running length as
-    kernels._boundary_layer's.  Every array C-contiguous and its rows taken as rows
-    (scratch[j, :n]): numba then knows their layout, and the loops over faces run in SIMD
-    lanes.
+    scratch (20, >= n), tri (8, >= 2n) and work (8, >= 4n) float, index (2, >= n) int.  The
+    running length as kernels._boundary_layer's.  Every array C-contiguous and its rows taken
+    as rows (scratch[j, :n]): numba then knows their layout, and the loops over faces run in
+    SIMD lanes.  Scratch rows: 0-5 each face's a, b, c, x_t, R, g(Re*_c); 6-13 the split
+    faces' (the same six, then lam and turb), 14-19 the wide ones' (a, b, c, R, g, turb),
+    gathered by their indices (index rows 0 and 1: one store per face).
     """
     n = srow.shape[0]
     constants = (sc[0] * sc[1], 1.0 / sc[1], 1.0 / sc[2], sc[3], 0.5 * (sc[0] - 1.0), sc[5],
@@ -323,34 +325,50 @@ def running_length_ratios(srow, pe, te, me, cx, cy, cz, corners, f0, flow, sc, l
     _lengths(srow, pe, te, me, cx, cy, cz, corners[0, f0:end], corners[1, f0:end],
              corners[2, f0:end], corners[3, f0:end], corners[4, f0:end], corners[5, f0:end],
              corners[6, f0:end], corners[7, f0:end], corners[8, f0:end], flow, constants, sc[7],
-             scratch[1, :n], scratch[2, :n], scratch[3, :n], scratch[4, :n], scratch[5, :n],
-             scratch[6, :n])
-    _whole(scratch[1, :n], scratch[2, :n], scratch[3, :n], scratch[4, :n], scratch[5, :n],
-           scratch[6, :n], lam, turb)
-    n_split = 0
-    n_wide = 0
-    for q in range(n):  # split faces in place (rows 0-6), wide ones in 9-14
-        a, b, c, xt = scratch[1, q], scratch[2, q], scratch[3, q], scratch[4, q]
-        unit, law_c = scratch[5, q], scratch[6, q]
-        scratch[9, n_wide] = q
-        scratch[10, n_wide] = a
-        scratch[11, n_wide] = b
-        scratch[12, n_wide] = c
-        scratch[13, n_wide] = unit
-        scratch[14, n_wide] = law_c
-        n_wide += (xt <= a) & (xt < c) & _wide(a, b, c, unit)
-        scratch[0, n_split] = q
-        for j in range(1, 7):
-            scratch[j, n_split] = scratch[j, q]
-        n_split += (xt > a) & (xt < c)
-    s, m = n_split, n_wide
-    _splits(scratch[1, :s], scratch[2, :s], scratch[3, :s], scratch[4, :s], scratch[5, :s],
-            scratch[6, :s], scratch[7, :s], scratch[8, :s], tri, work)
-    _wides(scratch[10, :m], scratch[11, :m], scratch[12, :m], scratch[13, :m],
-           scratch[14, :m], scratch[15, :m], work)
-    for k in range(n_split):  # scatter
-        q = int(scratch[0, k])
-        lam[q] = scratch[7, k]
-        turb[q] = scratch[8, k]
+             scratch[0, :n], scratch[1, :n], scratch[2, :n], scratch[3, :n], scratch[4, :n],
+             scratch[5, :n])
+    _whole(scratch[0, :n], scratch[1, :n], scratch[2, :n], scratch[3, :n], scratch[4, :n],
+           scratch[5, :n], lam, turb)
+    s, m = _choose(scratch[0, :n], scratch[1, :n], scratch[2, :n], scratch[3, :n],
+                   scratch[4, :n], index[0], index[1])
+    split, wide = index[0, :s], index[1, :m]
+    for j in range(6):  # gather the split faces' six, and the wide faces' five (no x_t)
+        _gather(scratch[j], split, scratch[6 + j])
+    for j, row in enumerate((0, 1, 2, 4, 5)):
+        _gather(scratch[row], wide, scratch[14 + j])
+    _splits(scratch[6, :s], scratch[7, :s], scratch[8, :s], scratch[9, :s], scratch[10, :s],
+            scratch[11, :s], scratch[12, :s], scratch[13, :s], tri, work)
+    _wides(scratch[14, :m], scratch[15, :m], scratch[16, :m], scratch[17, :m],
+           scratch[18, :m], scratch[19, :m], work)
+    for k in range(s):  # scatter
+        q = split[k]
+        lam[q] = scratch[12, k]
+        turb[q] = scratch[13, k]
     for k in range(m):
-        turb[int(scratch[9, k])] = scratch[15, k]
+        turb[wide[k]] = scratch[19, k]
+
+
+@njit(error_model="numpy")
+def _choose(a, b, c, xt, unit, split, wide):
+    """
+    Gather the split and the wide faces' indices into split, wide (n,) int; their counts.
+
+    Split: the transition line crosses the face (x_t strictly within its corners); wide: a
+    turbulent face whose corners spread too far for the Taylor series (`_wide`).  Each face
+    is stored in both, the count advanced where it is chosen.
+    """
+    n_split = n_wide = 0
+    for q in range(a.shape[0]):
+        low, top, xt_q = a[q], c[q], xt[q]
+        wide[n_wide] = q
+        n_wide += (xt_q <= low) & (xt_q < top) & _wide(low, b[q], top, unit[q])
+        split[n_split] = q
+        n_split += (xt_q > low) & (xt_q < top)
+    return n_split, n_wide
+
+
+@njit_distinct(error_model="numpy")
+def _gather(source, chosen, out):
+    """out[k] = source[chosen[k]] for the k of chosen (distinct arrays: SIMD gathers)."""
+    for k in range(chosen.shape[0]):
+        out[k] = source[chosen[k]]

@@ -49,7 +49,7 @@ N_CONDITION = 24
 #: turbulent, c_h = Pr^(-2/3) gamma R / (gamma - 1), transition Re, eps sigma, the fixed
 #: wall temperature (NaN: radiative equilibrium).
 N_SCALARS = 10
-#: Faces per chunk of `face_block`: its 13 scratch arrays and the chunk's inputs stay in a
+#: Faces per chunk of `face_block`: its scratch arrays and the chunk's inputs stay in a
 #: core's L2 cache.
 CHUNK = 2048
 #: Columns of the output of `face_block`: force (3), moment (3), max flux, max wall, the
@@ -258,7 +258,8 @@ def face_block(table, sin_theta, faces, sc, band_rows, band_cols, band_attached,
     flux_, wall_, w_, ws_ = np.empty(size), np.empty(size), np.empty(size), np.empty(size)
     nose_, nose_h_, nose_s = np.empty(size), np.empty(size), np.empty(size)
     nose_list = np.empty(size, dtype=np.int64)
-    split_ = np.empty((16, size))
+    split_ = np.empty((20, size))
+    index_ = np.empty((2, size), dtype=np.int64)
     tri_, quad_ = np.empty((8, 2 * size)), np.empty((8, 4 * size))
     sums = np.empty(10)
     totals = np.empty(10)
@@ -320,7 +321,7 @@ def face_block(table, sin_theta, faces, sc, band_rows, band_cols, band_attached,
             for u in range(n_nose):  # scatter
                 nose_h_[nose_list[u]] = nose_s[u]
             running_length_ratios(srow, pe, te, me, cx, cy, cz, faces[14:23], f0, flow, sc,
-                                  flux_[:n], wall_[:n], split_, tri_, quad_)
+                                  flux_[:n], wall_[:n], split_, index_, tri_, quad_)
             _boundary_layer(srow, pe, te, me, cx, cy, cz, nose_[:n], nose_h_[:n], flux_[:n],
                             wall_[:n], w_[:n], ws_[:n], cond, sc)
             _weighted_sums(w_[:n], ws_[:n], faces[4:14], f0, sums)
