@@ -143,14 +143,16 @@ def _condition(direction, speed, omega, sound, k):
 
 
 @njit(inline="always", error_model="numpy")
-def _flow_loop(cond, faces, s_all, v2_all, cp_all, law, g):
+def _flow_loop(cond, faces, s_all, v2_all, cp_all, law, g, loads_t, sums):
     """
     Body of `_local_flow`, inlined with `law` a constant: 0 and 1 also write Cp on q_inf.
 
     law 0: Newton, 2 sin^2 theta |v|^2 / V^2; 1: modified Newtonian for gamma = 1.4 (the
-    local |v| serves sin theta and the Mach number); 2: no Cp.
+    local |v| serves sin theta and the Mach number); 2: no Cp.  Laws 0 and 1 also sum the
+    loads: sums[0:6] = sum of Cp loads_t (6, F) (in the same pass: each point read once).
     """
     bad = slow = 0
+    t0 = t1 = t2 = t3 = t4 = t5 = 0.0
     inv_a, inv_v2 = cond[11], cond[12]
     inv_a2 = inv_a * inv_a
     gp1, gm1 = g + 1.0, g - 1.0
@@ -168,29 +170,39 @@ def _flow_loop(cond, faces, s_all, v2_all, cp_all, law, g):
         s_all[f] = sin
         bad += not abs(sin) <= 1.5
         slow += not speed2 * inv_a2 >= 1.0
-        if law == 0:
-            cp_all[f] = 2.0 * sin * sin * (speed2 * inv_v2) if sin > 0.0 else 0.0
-        elif law == 1:
-            cp = (_pitot_cp(speed * inv_a, g, gp1, gm1, 0.0, 0.0, True) * (sin * sin)
-                  * (speed2 * inv_v2))
-            cp_all[f] = cp if sin > 0.0 else 0.0
+        if law != 2:
+            if law == 0:
+                cp = 2.0 * sin * sin * (speed2 * inv_v2)
+            else:
+                cp = (_pitot_cp(speed * inv_a, g, gp1, gm1, 0.0, 0.0, True) * (sin * sin)
+                      * (speed2 * inv_v2))
+            cp = cp if sin > 0.0 else 0.0
+            cp_all[f] = cp
+            t0 += cp * loads_t[0, f]
+            t1 += cp * loads_t[1, f]
+            t2 += cp * loads_t[2, f]
+            t3 += cp * loads_t[3, f]
+            t4 += cp * loads_t[4, f]
+            t5 += cp * loads_t[5, f]
+    sums[0], sums[1], sums[2], sums[3], sums[4], sums[5] = t0, t1, t2, t3, t4, t5
     return bad, slow
 
 
-@njit(error_model="numpy")
-def _local_flow(cond, faces, s_all, v2_all, cp_all, law, g):
+@njit(error_model="numpy", fastmath={"reassoc", "nsz"})
+def _local_flow(cond, faces, s_all, v2_all, cp_all, law, g, loads_t, sums):
     """
     Write sin theta (F,) and |v|^2 (F,) of every face for one condition (vectorized loop).
 
-    With law 0 (Newton), or 1 (modified Newtonian) and gamma = 1.4, also Cp on q_inf (F,).
-    Returns the number of faces with sin theta NaN or above 1.5 (|v| -> 0), and the number
-    with a local Mach number below 1 (or NaN).
+    With law 0 (Newton), or 1 (modified Newtonian) and gamma = 1.4, also Cp on q_inf (F,)
+    and its six load sums into sums (reassociated, as `_load_sums`).  Returns the number of
+    faces with sin theta NaN or above 1.5 (|v| -> 0), and the number with a local Mach
+    number below 1 (or NaN).
     """
     if law == 0:
-        return _flow_loop(cond, faces, s_all, v2_all, cp_all, 0, g)
+        return _flow_loop(cond, faces, s_all, v2_all, cp_all, 0, g, loads_t, sums)
     if law == 1 and g == 1.4:
-        return _flow_loop(cond, faces, s_all, v2_all, cp_all, 1, g)
-    return _flow_loop(cond, faces, s_all, v2_all, cp_all, 2, g)
+        return _flow_loop(cond, faces, s_all, v2_all, cp_all, 1, g, loads_t, sums)
+    return _flow_loop(cond, faces, s_all, v2_all, cp_all, 2, g, loads_t, sums)
 
 
 @njit(error_model="numpy")
@@ -288,7 +300,8 @@ def rate_rows(law, direction, speed, omega, sound, faces, areas, loads_t, g, wei
     for c in range(speed.shape[0]):
         _condition(direction[c], speed[c], omega[c], sound[c], k)
         inv_a, inv_v2 = k[11], k[12]
-        bad, slow = _local_flow(k, faces, s_all, v2_all, cp_all, law, g)
+        row = fout[c]
+        bad, slow = _local_flow(k, faces, s_all, v2_all, cp_all, law, g, loads_t, row)
         iout[c, 3] = bad > 0 or (law != 0 and slow > 0)
         if iout[c, 3]:
             continue
@@ -301,8 +314,9 @@ def rate_rows(law, direction, speed, omega, sound, faces, areas, loads_t, g, wei
                 lit_s[n_lit], lit_v2[n_lit], lit_face[n_lit] = s, v2_all[f], f
                 n_lit += s > 0.0
         hits = 0
-        if law == 1 and not rational:  # (laws 0 and 1 at gamma = 1.4: Cp from _local_flow)
-            _modified_cp(s_all, v2_all, inv_v2, inv_a, g, cp_all)
+        if law == 1 and not rational:  # (laws 0 and 1 at gamma = 1.4: Cp and sums from
+            _modified_cp(s_all, v2_all, inv_v2, inv_a, g, cp_all)          # _local_flow)
+            _load_sums(cp_all, loads_t, row)
         elif law == 2:
             hits = _wedge_lit(lit_s[:n_lit], lit_v2[:n_lit], inv_a, inv_v2, g, rational,
                               lit_cp, lit_state)
@@ -318,10 +332,10 @@ def rate_rows(law, direction, speed, omega, sound, faces, areas, loads_t, g, wei
                     hits += face != last
                     last = face
             fout[c, 8] = detached_area
+            _load_sums(cp_all, loads_t, row)
         if law != 2:
             fout[c, 8] = 0.0
         iout[c, 2] = hits
-        _load_sums(cp_all, loads_t, fout[c])
         best, best_face = first_max(_face_average(cp_all, weights, average))
         if not best > 0.0:  # no face lit: 0, at the steepest face
             best, best_face = 0.0, top_face
