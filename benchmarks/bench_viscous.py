@@ -3,9 +3,11 @@ Cost of skin friction and heating next to the pressure loads (hipex_ros.viscous)
 
 Prints, per mesh and number of conditions, the best wall time and the best process CPU time
 (all threads; less affected by other load) of `evaluate` with tangent-wedge alone and with
-ViscousSettings() (friction, heating, radiative-equilibrium wall), and the ratio
-extra / tangent-wedge of each (the target: viscous + heating add at most one tangent-wedge
-evaluation, ratio <= 1), for `compiled` None (numpy below the kernels' load sizes: `hipex
+ViscousSettings() (friction, heating, radiative-equilibrium wall), the two called in turn,
+and the ratio extra / tangent-wedge of each (the targets, compiled: one condition on the
+bundled vehicle adds at most the tangent-wedge evaluation + 20 us, on Apollo's 16 k faces at
+most 4 times it; batches at most 100 ns per face and condition), for `compiled` None (numpy
+below the kernels' load sizes: `hipex
 point`, `sweep`) and True (the compiled kernels: a configured model, the node and `hipex
 bag`; hipex_ros.viscous.compiled).  Conditions: the 60 kPa corridor of the HipeX paper at
 alpha 0-10 deg.
@@ -32,10 +34,21 @@ def corridor(n):
                              alpha_rad=np.radians(np.linspace(0.0, 10.0, n)))
 
 
-def best(func, repeat):
-    """Smallest wall time and smallest process CPU time of `repeat` calls, s."""
-    func()
-    return _best_time(func, (), repeat)
+def best(functions, repeat):
+    """
+    Smallest wall and process CPU time of `repeat` calls of each function, s, called in turn.
+
+    One call of each in each round, so that a slow phase of the shared machine (seconds
+    long) weighs on both sides of a ratio alike.
+    """
+    for func in functions:
+        func()
+    times = [[np.inf, np.inf] for _ in functions]
+    for _ in range(repeat):
+        for func, kept in zip(functions, times):
+            wall, cpu = _best_time(func, (), 1)
+            kept[0], kept[1] = min(kept[0], wall), min(kept[1], cpu)
+    return times
 
 
 def main():
@@ -55,10 +68,11 @@ def main():
             conditions = corridor(n)
             repeat = args.repeat * (20 if n == 1 else 1)  # (one condition: tens of us a call)
             for compiled in (None, True):
-                inviscid = best(lambda: evaluate(mesh, conditions, "tangent-wedge", reference,
-                                                 compiled=compiled), repeat)
-                viscous = best(lambda: evaluate(mesh, conditions, "tangent-wedge", reference,
-                                                viscous=visc, compiled=compiled), repeat)
+                inviscid, viscous = best((
+                    lambda: evaluate(mesh, conditions, "tangent-wedge", reference,
+                                     compiled=compiled),
+                    lambda: evaluate(mesh, conditions, "tangent-wedge", reference,
+                                     viscous=visc, compiled=compiled)), repeat)
                 cells = "".join(f"{a * 1e3:>9.3f}{b * 1e3:>9.3f}{(b - a) / a:>9.2f}"
                                 for a, b in zip(inviscid, viscous))
                 print(f"{name:<18}{mesh.n_faces:>7}{n:>7}{str(compiled):>9}{cells}")
