@@ -356,15 +356,26 @@ def _weighted_sums(w, ws, weights, f0, sums):
     """
     Sums w A, ws n A (3), w r A (3), ws r x n A (3) of a block (reassociated: vectorized).
 
-    weights (10, F) C-contiguous, the n = len(w) faces from column f0.
+    weights (10, F) C-contiguous, the n = len(w) faces from column f0; the ten sums in one
+    pass over the faces.
     """
-    n = w.shape[0]
-    for k in range(10):
-        total = 0.0
-        values = w if k == 0 or 4 <= k <= 6 else ws
-        for q in range(n):
-            total += values[q] * weights[k, f0 + q]
-        sums[k] = total
+    s0 = s1 = s2 = s3 = s4 = s5 = s6 = s7 = s8 = s9 = 0.0
+    k0, k1, k2, k3, k4 = weights[0], weights[1], weights[2], weights[3], weights[4]
+    k5, k6, k7, k8, k9 = weights[5], weights[6], weights[7], weights[8], weights[9]
+    for q in range(w.shape[0]):
+        a, b, i = w[q], ws[q], f0 + q
+        s0 += a * k0[i]
+        s1 += b * k1[i]
+        s2 += b * k2[i]
+        s3 += b * k3[i]
+        s4 += a * k4[i]
+        s5 += a * k5[i]
+        s6 += a * k6[i]
+        s7 += b * k7[i]
+        s8 += b * k8[i]
+        s9 += b * k9[i]
+    sums[0], sums[1], sums[2], sums[3], sums[4] = s0, s1, s2, s3, s4
+    sums[5], sums[6], sums[7], sums[8], sums[9] = s5, s6, s7, s8, s9
 
 
 def warm():
