@@ -127,3 +127,43 @@ def test_kernel_agrees_on_laminar_turbulent_and_mixed_blocks(meshes):
             results = [evaluate(mesh, conditions, "tangent-wedge", reference, viscous=settings,
                                 compiled=flag) for flag in (False, True)]
             _assert_agree(*results)
+
+
+@pytest.mark.parametrize("given", [None, 0.3])
+def test_compiled_vehicle_geometry_is_the_numpy_one(meshes, given):
+    # stagnation_kernel.condition_table forms the leading point, body length, stagnation face
+    # and nose sphere of loads.condition_geometry (the reference) and the stagnation heat flux
+    # of loads.prepare; a stagnation face whose sphere is not fitted yet is answered back.
+    from hipex_ros.frames import wind_to_body
+    from hipex_ros.viscous import geometry, stagnation_kernel
+    conditions = _conditions(11, 16)
+    direction = np.ascontiguousarray(
+        wind_to_body(conditions.alpha_rad, conditions.beta_rad)[:, :, 0])
+    settings = ViscousSettings(nose_radius_m=given)
+    compiled.kernel_module(settings, 0, True)           # (loads the kernels)
+    for source in meshes:
+        mesh = mesh_from_arrays(source.vertices, source.faces)   # (its caches empty)
+        n = len(conditions)
+        face = compiled._MODULE[0]
+        table = np.empty((n, face.N_CONDITION))
+        q_s, reported, stag = np.empty(n), np.empty(n), np.empty(n, dtype=np.int64)
+        arguments = (compiled._freestream_table(conditions), direction,
+                     np.ascontiguousarray(geometry.hull_of(mesh).T),
+                     np.ascontiguousarray(mesh.normals.T), geometry.nose_cache(mesh),
+                     np.nan if given is None else given, geometry.largest_extent(mesh),
+                     compiled._scalars(settings, 1.4)[0], table, q_s, reported, stag)
+        assert stagnation_kernel.condition_table(*arguments) == stagnation_kernel.UNKNOWN_NOSE
+        geo = loads.condition_geometry(mesh, direction, settings)   # (fits the spheres)
+        assert stagnation_kernel.condition_table(*arguments) == 0
+        _, numpy_q_s = loads.prepare(mesh, conditions, direction, settings, 1.4, geo)
+        size = np.abs(mesh.vertices).max()
+        np.testing.assert_allclose(table[:, face.LEAD], geo.lead, rtol=0.0, atol=1e-14 * size)
+        np.testing.assert_allclose(table[:, face.LENGTH], geo.length, rtol=0.0,
+                                   atol=1e-14 * size)
+        # (the same face's sphere: its cached numbers; NaN where it is not a blunt nose)
+        np.testing.assert_allclose(reported, geo.nose_radius_m, rtol=1e-12, equal_nan=True)
+        np.testing.assert_allclose(table[:, face.CAP_R], geo.cap_radius, rtol=1e-12,
+                                   equal_nan=True)
+        np.testing.assert_allclose(table[:, [face.CAP_X, face.CAP_Y, face.CAP_Z]],
+                                   geo.cap_centre, rtol=0.0, atol=1e-12 * size, equal_nan=True)
+        np.testing.assert_allclose(q_s, numpy_q_s, rtol=1e-12, atol=0.0)
