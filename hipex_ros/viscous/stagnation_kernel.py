@@ -1,16 +1,18 @@
 """
 Compiled per-condition inputs of the viscous face kernel (numba): one call per evaluation.
 
-The perfect-gas part of hipex_ros.viscous.loads.prepare that does not depend on the mesh,
-in the same formulas as the numpy path (whose docstrings name the sources): the stagnation
-state behind the normal shock (edge_state.stagnation_state; NACA 1135 eqs. 43, 100), the
+The perfect-gas part of hipex_ros.viscous.loads.prepare, in the same formulas as the numpy
+path (whose docstrings name the sources): the vehicle's leading point, body length,
+stagnation face and nose sphere (loads.condition_geometry: the hull's extremes along the
+flow, the face most normal to it, the sphere from geometry.nose_cache), the stagnation state
+behind the normal shock (edge_state.stagnation_state; NACA 1135 eqs. 43, 100), the
 stagnation heat-transfer coefficient of Sutton-Graves or Fay-Riddell
 (loads._stagnation_conductance, stagnation), the stagnation wall of loads._stagnation_point
 (wall_temperature.radiative_equilibrium), and the weak-shock constants of each Mach number
-(methods.kernels.tangent_wedge.shock_constants, as oblique_shock._coefficients).  In a
-Python loop over numpy calls these cost about 0.2 ms per evaluation, more than the face
-kernel of a small mesh; compiled, a few microseconds.  test/test_viscous_kernel.py compares
-the whole compiled path with the numpy one.
+(methods.kernels.tangent_wedge.shock_constants, as oblique_shock._coefficients).  As numpy
+calls on arrays of one row these cost about 0.1 ms for the live case's one condition, more
+than the face kernel of a small mesh; compiled, a few microseconds.
+test/test_viscous_kernel.py compares them, and the whole compiled path, with the numpy one.
 """
 
 import math
