@@ -147,7 +147,7 @@ def test_compiled_vehicle_geometry_is_the_numpy_one(meshes, given):
         face = compiled._MODULE[0]
         table = np.empty((n, face.N_CONDITION))
         q_s, reported, stag = np.empty(n), np.empty(n), np.empty(n, dtype=np.int64)
-        arguments = (compiled._freestream_table(conditions), direction,
+        arguments = (conditions.rows(), direction,
                      np.ascontiguousarray(geometry.hull_of(mesh).T),
                      np.ascontiguousarray(mesh.normals.T), geometry.nose_cache(mesh),
                      np.nan if given is None else given, geometry.largest_extent(mesh),

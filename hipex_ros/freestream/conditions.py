@@ -155,6 +155,16 @@ class FlightConditions:
         values["rates_radps"] = values["rates_radps"].reshape(-1, 3)
         return FlightConditions(**values)
 
+    def rows(self) -> np.ndarray:
+        """
+        The fields altitude_m ... speed_of_sound_mps as the rows of one (10, C) float array.
+
+        `table` where the conditions hold one, else a new array (field order: TABLE_FIELDS).
+        """
+        if self.table is not None:
+            return self.table
+        return np.array([getattr(self, name) for name in TABLE_FIELDS], dtype=np.float64)
+
     @property
     def has_rates(self) -> bool:
         """Whether any condition carries a non-zero body rate."""
@@ -279,3 +289,7 @@ def flight_conditions(altitude_m: ArrayLike, *, velocity_mps: "ArrayLike | None"
         temperature_k=atm.temperature_k, pressure_pa=atm.pressure_pa,
         density_kgm3=atm.density_kgm3, viscosity_pas=atm.viscosity_pas,
         speed_of_sound_mps=a, rates_radps=rates)
+
+
+#: The FlightConditions fields that are the rows of its `table` (`FlightConditions.rows`).
+TABLE_FIELDS = tuple(f.name for f in fields(FlightConditions))[:10]

@@ -24,10 +24,6 @@ from hipex_ros.integration.result import AeroResult, POINT_KEYS
 from hipex_ros.methods.kernels import njit
 from hipex_ros.methods.kernels.temperature import _ratios
 
-#: The FlightConditions fields of the assembly, in the row order of
-#: methods.kernels.freestream's table.
-FREESTREAM = ("altitude_m", "velocity_mps", "mach", "alpha_rad", "beta_rad", "temperature_k",
-              "pressure_pa", "density_kgm3", "viscosity_pas")
 #: The integer columns of a result (the rows of the int table), in POINT_KEYS order.
 INT_KEYS = ("detached_faces", "max_cp_face_index", "max_temperature_face_index",
             "floored_faces", "shielded_faces")
@@ -60,7 +56,8 @@ def _assemble(sums, max_cp, max_sin, detached, detached_area, cp_face, sin_face,
     """
     Fill out (_N_FLOAT, C) and counts (5, C); return the number of non-finite values.
 
-    freestream (9, C): altitude, airspeed, Mach, alpha, beta, T, p, rho, mu (FREESTREAM);
+    freestream (>= 9, C): FlightConditions.rows(), whose first nine are altitude, airspeed,
+    Mach, alpha, beta, T, p, rho, mu (freestream.conditions.TABLE_FIELDS);
     constants: S m^2, L m, the mesh's area m^2, gamma; faces (F, 4): centroid m, area m^2.
     """
     altitude, velocity, mach, alpha, beta = (freestream[0], freestream[1], freestream[2],
@@ -123,8 +120,8 @@ def _friction_rows(base, force, moment, alpha, beta, q, constants, out):
 
     base: the result's 9 coefficient rows (C,) CX CY CZ CD CYw CL Cl Cm Cn; force, moment
     (C, 3) the friction's, N and N m, body axes; q (C,) Pa; constants as `_assemble`'s.  The
-    algebra of integration/viscous_loads.py add_viscous: body = F / (q S), wind = body^T T_BW
-    (Zipfel eq. 3.17), moment = M / (q S L).
+    algebra of integration/viscous_loads.py `_add_friction` (the numpy reference): body = F /
+    (q S), wind = body^T T_BW (Zipfel eq. 3.17), moment = M / (q S L).
     """
     area, length = constants[0], constants[1]
     for i in range(q.shape[0]):
@@ -193,20 +190,12 @@ def assemble(mesh, conditions, parts, reference, gamma: float, name: str) -> Aer
     n = len(conditions)
     out = np.empty((_N_FLOAT, n))
     counts = np.empty((5, n), dtype=np.int64)
-    bad = _assemble(*parts, _freestream_rows(conditions), faces, constants, out, counts)
+    bad = _assemble(*parts, conditions.rows(), faces, constants, out, counts)
     rows = list(out)
     rows.extend(counts)
     rows.append(name)
     return AeroResult(dict(zip(POINT_KEYS, _ORDER(rows))), out[_N_FLOAT - 6:_N_FLOAT - 3].T,
                       out[_N_FLOAT - 3:].T, all_finite=not bad)
-
-
-def _freestream_rows(conditions) -> np.ndarray:
-    """The FREESTREAM rows (9, C) of FlightConditions: one array (fewer to dispatch)."""
-    table = conditions.table      # (the compiled freestream's own table, in FREESTREAM order)
-    if table is not None:
-        return table
-    return np.array([getattr(conditions, name) for name in FREESTREAM], dtype=np.float64)
 
 
 def airspeed_directions(alpha_rad: np.ndarray, beta_rad: np.ndarray) -> np.ndarray:

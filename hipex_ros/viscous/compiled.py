@@ -9,14 +9,12 @@ than "perfect" (equilibrium air solves its shocks iteratively, hipex_ros.viscous
 The two paths agree to rounding (test/test_viscous_kernel.py).
 """
 
-import dataclasses
 import functools
 import threading
 from typing import Optional
 
 import numpy as np
 
-from hipex_ros.freestream.conditions import FlightConditions
 from hipex_ros.atmosphere.sutherland import SUTHERLAND_BETA, SUTHERLAND_S_K
 from hipex_ros.gasdynamics.normal_shock import check_mach_gamma
 from hipex_ros.gasdynamics.oblique_shock import theta_max
@@ -44,9 +42,6 @@ def block_elements(elements: int, largest: int) -> int:
 #: No faces within 1e-9 of sin(theta_max) (the common case of face_block's band lists).
 _NO_FACES = np.zeros(0, dtype=np.int64)
 _NO_DECISIONS = np.zeros(0, dtype=np.bool_)
-
-#: The fields of FlightConditions.table, in its row order.
-_TABLE_FIELDS = dataclasses.fields(FlightConditions)[:10]
 
 _LOCK = threading.Lock()
 _MODULE = []
@@ -95,14 +90,6 @@ def _scalars(settings, gamma):
     return condition, face
 
 
-def _freestream_table(conditions) -> np.ndarray:
-    """The FlightConditions fields as rows (10, C) float: the compiled freestream's own table."""
-    table = conditions.table
-    if table is None:
-        table = np.array([getattr(conditions, f.name) for f in _TABLE_FIELDS], dtype=float)
-    return table
-
-
 def block_function(kernels, mesh, conditions, direction, settings, gamma, face_geometry):
     """
     Return the compiled counterpart of viscous_sums's numpy block, q_s (C,) and R_n (C,).
@@ -123,7 +110,7 @@ def block_function(kernels, mesh, conditions, direction, settings, gamma, face_g
     q_s, reported = np.empty(n_cond), np.empty(n_cond)
     stag = np.empty(n_cond, dtype=np.int64)
     condition_scalars, scalars = _scalars(settings, gamma)
-    arguments = (_freestream_table(conditions), direction, hull_t, normals_t,
+    arguments = (conditions.rows(), direction, hull_t, normals_t,
                  geometry.nose_cache(vehicle), given, geometry.largest_extent(vehicle),
                  condition_scalars, table, q_s, reported, stag)
     answer = stagnation_kernel.condition_table(*arguments)

@@ -144,9 +144,7 @@ def _law_mean(x0, x1, x2, unit):
     g at the mean where the corners agree; `_law_means` takes the quadrature where the Taylor
     form does not hold.
     """
-    a = min(x0, min(x1, x2))
-    c = max(x0, max(x1, x2))
-    b = (x0 + x1 + x2) - a - c
+    a, b, c = _sorted(x0, x1, x2)
     mean = (x0 + x1 + x2) / 3.0
     at_mean = _law(unit * mean)
     inv_mean = 1.0 / max(mean, 1e-300)
@@ -271,11 +269,7 @@ def _lengths(srow, pe, te, me, cx, cy, cz, k0x, k0y, k0z, k1x, k1y, k1z, k2x, k2
         x0 = max((lead - (dx * k0x[q] + dy * k0y[q] + dz * k0z[q])) * inv_cos, 0.0)
         x1 = max((lead - (dx * k1x[q] + dy * k1y[q] + dz * k1z[q])) * inv_cos, 0.0)
         x2 = max((lead - (dx * k2x[q] + dy * k2y[q] + dz * k2z[q])) * inv_cos, 0.0)
-        a = min(x0, min(x1, x2))
-        c = max(x0, max(x1, x2))
-        a_[q] = a
-        b_[q] = (x0 + x1 + x2) - a - c
-        c_[q] = c
+        a_[q], b_[q], c_[q] = _sorted(x0, x1, x2)
         xt_[q] = re_tr * x / reynolds if reynolds > 0.0 else np.inf
         unit_[q] = star / x
         law_[q] = _law(star)

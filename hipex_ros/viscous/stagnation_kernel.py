@@ -19,6 +19,7 @@ import math
 
 import numpy as np
 
+from hipex_ros.freestream.conditions import TABLE_FIELDS
 from hipex_ros.methods.kernels import njit
 from hipex_ros.methods.kernels.tangent_wedge import shock_constants
 from hipex_ros.viscous import kernels as face
@@ -47,9 +48,10 @@ def _conductance(fay_riddell, sc, rho, velocity, p_inf, p0, t0, rho_s, radius, w
             * cp_gas)
 
 
-#: Rows of the freestream table (FlightConditions.table, the fields in their order):
-#: airspeed, Mach, temperature, pressure, density.
-VELOCITY, MACH, TEMPERATURE, PRESSURE, DENSITY = 1, 2, 5, 6, 7
+#: Rows of the freestream table (FlightConditions.rows): airspeed, Mach, temperature,
+#: pressure, density.
+VELOCITY, MACH, TEMPERATURE, PRESSURE, DENSITY = (TABLE_FIELDS.index(name) for name in (
+    "velocity_mps", "mach", "temperature_k", "pressure_pa", "density_kgm3"))
 #: Bits of condition_table's answer: a Mach number not >= 1; a stagnation face whose nose
 #: sphere is not known yet (geometry.nose_sphere fits it; then call again).
 SLOW, UNKNOWN_NOSE = 1, 2
@@ -83,7 +85,7 @@ def condition_table(freestream, direction, hull_t, normals_t, nose, given, exten
     """
     Fill table (C, kernels.N_CONDITION), q_s and reported (C,); return SLOW | UNKNOWN_NOSE bits.
 
-    freestream (>= 8, C): the FlightConditions fields in their order (VELOCITY, MACH, ...:
+    freestream (>= 8, C): FlightConditions.rows() (its rows VELOCITY, MACH, ...:
     m/s, K, Pa, kg/m^3); direction (C, 3).  The vehicle (loads.condition_geometry, whose
     compiled counterpart this is): hull_t (3, H) its hull's vertices, normals_t (3, F) its
     face normals, nose = geometry.nose_cache's (radii (F,), known (F,), centres (F, 3));
